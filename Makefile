@@ -71,7 +71,9 @@ figures: $(FIGURES) $(STUDIES)
 	@echo "figures in $(FIGDIR)/"
 
 # Sweeps (4 lambdas x 5 seeds), one process per core with the joblib launcher: Fig. 9 (the striker in the
-# simulator, `make sweep`) and the lambda study of CrKR on the 6-D synthetic task.
+# simulator, `make sweep`) and the lambda study of CrKR on the 6-D synthetic task. If a Fig. 9 job fails, rerunning
+# the target resumes the sweep: finished jobs are skipped, interrupted ones continue from their last epoch
+# (experiment.resume, see README).
 SWEEP_STAMPS := $(SWEEPS:%=$(RUNS)/%/sweep/done)
 
 $(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV)

@@ -226,6 +226,7 @@ class StrikerExperiment:
     state_source: str = "launch"
     kernel: str = "thesis"
     record_last_epoch: bool = True
+    resume: bool = True  # continue an interrupted run from its last completed epoch; skip a finished one
 
 
 @dataclass

@@ -7,7 +7,8 @@ to the output bounds).
 
 Topics written:
 
-- ``/learner/sample`` — every sample given to CrKR (the demonstrations, then successful training trials);
+- ``/learner/sample`` — every sample given to CrKR: the demonstrations (time 0), then successful training
+  trials (time: the trial's);
 - ``/trials`` — one record per trial (``index`` counts every trial): ``epoch``, ``test`` (0 training, 1 test),
   ``hit``, ``success``, ``cost``, ``executed``, ``infeasible`` (1 if no swing could be planned or it was refused),
   ``t_hit``, ``state`` (6,) and ``goal`` (13,);
@@ -15,6 +16,9 @@ Topics written:
   ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``;
 - ``/trial/...`` — the executed trajectories, ball and outcome of the last epoch's test trials
   (:mod:`rskills.sim.trial`), if ``record_last_epoch``.
+
+Every topic's record times increase, so that a checkpoint (:mod:`experiments.checkpoint`) can cut the log at an
+epoch's end; ``seconds_per_trial`` is the only value that differs between two runs of the same config and seed.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ import time
 import numpy as np
 from omegaconf import DictConfig
 
+from experiments.checkpoint import RunDirectory
 from experiments.progress import progress
 from rskills.learning import SEARD, CrKR, SparseCrKR
 from rskills.learning.kernels import thesis_table_tennis_kernels
@@ -62,17 +67,9 @@ def make_learner(cfg: DictConfig):
     return SparseCrKR(crkr, cfg.learner.budget, cfg.learner.sparsification)
 
 
-def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator) -> None:
-    """Demonstrations, then ``epochs`` epochs of training and testing (module docstring)."""
-    exp = cfg.experiment
-    if exp.state_source != "launch":
-        raise ValueError(f"state_source {exp.state_source!r} is not implemented (only 'launch')")
-    sim = Simulator()
-    kin = Kinematics(sim.model)
-    planner = strike.default_planner()
-    thrower = Thrower()
-    bounds = strike.output_bounds(exp.swing_duration, exp.t_hit_max)
-
+def _demonstrations(exp: DictConfig, sim: Simulator, thrower: Thrower, kin: Kinematics, planner,
+                    bounds: np.ndarray, rng: np.random.Generator) -> tuple[list, list, list]:
+    """(states, goals, costs) of ``exp.demonstrations`` successful scripted strikes within the output bounds."""
     states, goals, costs = [], [], []
     for _ in range(DEMO_ATTEMPTS * exp.demonstrations):
         if len(states) == exp.demonstrations:
@@ -90,14 +87,43 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator) -> None:
             costs.append(outcome.cost)
     if len(states) < exp.demonstrations:
         raise RuntimeError(f"only {len(states)} of {exp.demonstrations} demonstrations succeeded")
+    return states, goals, costs
+
+
+def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: RunDirectory | None = None) -> None:
+    """Demonstrations, then ``epochs`` epochs of training and testing (module docstring).
+
+    With ``checkpoint``, the loop state is saved at the end of every epoch (the RNG's state, the trial index and
+    the samples given to CrKR, in order), and a resumed run (``checkpoint.resumed``) continues after the saved
+    epoch: CrKR is rebuilt by the same ``fit`` and ``add`` calls, so it is the one the interrupted run had.
+    """
+    exp = cfg.experiment
+    if exp.state_source != "launch":
+        raise ValueError(f"state_source {exp.state_source!r} is not implemented (only 'launch')")
+    sim = Simulator()
+    kin = Kinematics(sim.model)
+    planner = strike.default_planner()
+    thrower = Thrower()
+    bounds = strike.output_bounds(exp.swing_duration, exp.t_hit_max)
     learner = make_learner(cfg)
-    learner.fit(np.array(states), np.array(goals), np.array(costs))
-    for k, (s, g, c) in enumerate(zip(states, goals, costs, strict=True)):
-        rec.learner_sample(float(k), s, g, float(c))
+    resumed = checkpoint.resumed if checkpoint is not None else None
+    if resumed is None:
+        states, goals, costs = _demonstrations(exp, sim, thrower, kin, planner, bounds, rng)
+        fitted, index, first_epoch = len(states), 0, 0
+        learner.fit(np.array(states), np.array(goals), np.array(costs))
+        for s, g, c in zip(states, goals, costs, strict=True):
+            rec.learner_sample(0.0, s, g, float(c))
+    else:
+        rng.bit_generator.state = resumed.state["rng"]
+        fitted, index, first_epoch = resumed.state["fitted"], resumed.state["index"], resumed.state["epoch"] + 1
+        states, goals = list(resumed.arrays["states"]), list(resumed.arrays["goals"])
+        costs = [float(c) for c in resumed.arrays["costs"]]
+        learner.fit(np.array(states[:fitted]), np.array(goals[:fitted]), np.array(costs[:fitted]))
+        for s, g, c in zip(states[fitted:], goals[fitted:], costs[fitted:], strict=True):
+            learner.add(s, g, c)
 
     test_positions, test_velocities = test_set(exp.test_throws)
     tests = list(zip(test_positions, test_velocities, strict=True))
-    index = 0
 
     def trial(throw, epoch: int, testing: bool, recorder=None):
         nonlocal index
@@ -112,18 +138,22 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator) -> None:
                   cost=float(outcome.cost), executed=outcome.executed, infeasible=int(outcome.infeasible is not None),
                   t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float))
         index += 1
-        return state, goal, outcome
+        return state, goal, outcome, t
 
-    for epoch in progress(range(exp.epochs + 1), exp.name, cfg.logging.progress, exp.epochs + 1):
+    epochs = range(first_epoch, exp.epochs + 1)
+    for epoch in progress(epochs, exp.name, cfg.logging.progress, len(epochs)):
         started = time.perf_counter()
         train = []
         if epoch > 0:
             for _ in range(exp.train_throws):
-                state, goal, outcome = trial(thrower.sample(rng), epoch, False)
+                state, goal, outcome, t = trial(thrower.sample(rng), epoch, False)
                 train.append(outcome)
                 if outcome.success:
                     learner.add(state, goal, float(outcome.cost))
-                    rec.learner_sample(float(index), state, goal, float(outcome.cost))
+                    states.append(state)
+                    goals.append(np.asarray(goal, dtype=float))
+                    costs.append(float(outcome.cost))
+                    rec.learner_sample(t, state, goal, float(outcome.cost))
         recorder = rec if exp.record_last_epoch and epoch == exp.epochs else None
         test = [trial(throw, epoch, True, recorder)[2] for throw in tests]
         elapsed = (time.perf_counter() - started) / (len(train) + len(test))
@@ -146,3 +176,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator) -> None:
         log.info("%s epoch %d: test hit %.2f success %.2f, train success %s, %d samples", exp.name, epoch,
                  values["test_hit_rate"], values["test_success_rate"], values.get("train_success_rate", "-"),
                  values["samples"])
+        if checkpoint is not None:
+            checkpoint.save({"epoch": epoch, "index": index, "fitted": fitted, "rng": rng.bit_generator.state},
+                            {"states": np.array(states).reshape(-1, 6), "goals": np.array(goals).reshape(-1, 13),
+                             "costs": np.array(costs, dtype=float)})

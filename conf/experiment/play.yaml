@@ -11,3 +11,4 @@ experiment:
   epochs: 5
   train_throws: 50
   test_throws: 50
+  resume: false  # `make play` plays anew each time

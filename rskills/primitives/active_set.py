@@ -52,14 +52,16 @@ class RowCache:
                 self._used = 0
                 missing = np.unique(rows)
             n = self.G.shape[1]
-            border = np.zeros((self.kkt[0].shape[0], missing.size))
-            border[:n] = self.G[missing].T
-            slots = np.arange(self._used, self._used + missing.size)
-            solved = lu_solve(self.kkt, border)[:n]
-            self._solve[slots] = solved.T
-            self._effect[slots] = (self.G @ solved).T
-            self._slot[missing] = slots
-            self._used += missing.size
+            border = np.zeros(self.kkt[0].shape[0])
+            # One row at a time: a batched solve's last bits depend on the batch, which would make a plan
+            # depend on the plans made before it (and a resumed run differ from an uninterrupted one).
+            for row in missing:
+                border[:n] = self.G[row]
+                solved = lu_solve(self.kkt, border)[:n]
+                self._solve[self._used] = solved
+                self._effect[self._used] = self.G @ solved
+                self._slot[row] = self._used
+                self._used += 1
         slots = self._slot[rows]
         return self._solve[slots].T, self._effect[slots].T
 

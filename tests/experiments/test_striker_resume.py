@@ -1,0 +1,136 @@
+"""Resuming an interrupted striker run gives the log of an uninterrupted one; finished runs are skipped."""
+
+import json
+
+import numpy as np
+import pytest
+from paths import compose, run
+
+from experiments import checkpoint
+from experiments.checkpoint import CheckpointError, RunDirectory
+from experiments.run import run_experiment
+
+# ANMS's subset is exercised: a budget of 3 samples is exceeded after the first successful training throws.
+TINY = ("experiment=fig9", "experiment.epochs=3", "experiment.train_throws=3", "experiment.test_throws=3",
+        "experiment.demonstrations=2", "learner.budget=3", "logging.progress=false", "logging.chunk_size=2048")
+WALL_CLOCK = {"seconds_per_trial"}
+
+
+class Interrupted(Exception):
+    pass
+
+
+def interrupt_after(monkeypatch, epoch: int) -> None:
+    """Make the run stop (raise) right after it has checkpointed ``epoch``."""
+    save = RunDirectory.save
+
+    def save_then_stop(self, state, arrays):
+        save(self, state, arrays)
+        if state["epoch"] == epoch:
+            raise Interrupted(f"stopped after epoch {epoch}")
+
+    monkeypatch.setattr(RunDirectory, "save", save_then_stop)
+
+
+def content(reader) -> dict:
+    """Every record of every topic, as comparable plain values (wall-clock values and the resume note left out)."""
+    def plain(record):
+        fields = {k: v for k, v in vars(record).items() if k not in WALL_CLOCK}
+        for name in ("values", "outcome", "arrays"):
+            if name in fields:
+                fields[name] = {k: np.asarray(v).tolist() for k, v in fields[name].items() if k not in WALL_CLOCK}
+        return {k: np.asarray(v).tolist() if isinstance(v, np.ndarray) else v for k, v in fields.items()}
+
+    return {topic: [plain(r) for r in reader.read(topic)] for topic in reader.topics()}
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(tmp_path_factory):
+    return content(run(tmp_path_factory.mktemp("whole"), *TINY))
+
+
+def test_a_run_interrupted_after_an_epoch_resumes_to_the_same_log(tmp_path, monkeypatch, uninterrupted):
+    with monkeypatch.context() as m:
+        interrupt_after(m, 1)
+        with pytest.raises(Interrupted):
+            run(tmp_path, *TINY)
+    assert (tmp_path / "checkpoint.npz").exists() and not (tmp_path / "done").exists()
+    resumed = run(tmp_path, *TINY)
+    assert content(resumed) == uninterrupted
+    assert (tmp_path / "done").exists()
+    assert not (tmp_path / "checkpoint.npz").exists() and not (tmp_path / "log.previous.mcap").exists()
+
+
+def test_a_killed_run_with_a_truncated_log_resumes_from_the_last_epoch_in_the_log(tmp_path, monkeypatch,
+                                                                                  uninterrupted, caplog):
+    with monkeypatch.context() as m:
+        interrupt_after(m, 2)
+        with pytest.raises(Interrupted):
+            run(tmp_path, *TINY)
+    log = tmp_path / "log.mcap"
+    data = log.read_bytes()
+    log.write_bytes(data[: 7 * len(data) // 10])  # as if killed: no summary or footer, the last chunks lost
+    with caplog.at_level("INFO", logger=checkpoint.__name__):
+        resumed = run(tmp_path, *TINY)
+    assert content(resumed) == uninterrupted
+    (note,) = [r.getMessage() for r in caplog.records if "resumed after epoch" in r.getMessage()]
+    assert "resumed after epoch 0" in note or "resumed after epoch 1" in note  # epoch 2's records were cut off
+
+
+def test_a_finished_run_is_skipped(tmp_path, caplog):
+    first = run(tmp_path, *TINY)
+    before = (tmp_path / "log.mcap").read_bytes()
+    with caplog.at_level("INFO"):
+        again = run(tmp_path, *TINY)
+    assert (tmp_path / "log.mcap").read_bytes() == before
+    assert content(again) == content(first)
+    assert any("finished already" in r.getMessage() for r in caplog.records)
+
+
+def test_a_finished_run_with_another_config_is_refused(tmp_path):
+    run(tmp_path, *TINY)
+    with pytest.raises(CheckpointError, match=r"another config.*learner\.lam"):
+        run(tmp_path, *TINY, "learner.lam=1.0")
+    run(tmp_path, *TINY, "learner.lam=1.0", "experiment.resume=false")  # starting over is allowed
+    assert json.loads((tmp_path / "done").read_text())["config"]["learner"]["lam"] == 1.0
+
+
+def test_a_checkpoint_of_another_config_is_refused(tmp_path, monkeypatch):
+    with monkeypatch.context() as m:
+        interrupt_after(m, 0)
+        with pytest.raises(Interrupted):
+            run(tmp_path, *TINY)
+    with pytest.raises(CheckpointError, match=r"checkpoint\.npz belongs to a run with another config.*seed"):
+        run(tmp_path, *TINY, "seed=3")
+
+
+def test_a_corrupt_checkpoint_is_refused(tmp_path, monkeypatch):
+    with monkeypatch.context() as m:
+        interrupt_after(m, 0)
+        with pytest.raises(Interrupted):
+            run(tmp_path, *TINY)
+    (tmp_path / "checkpoint.npz").write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="unreadable"):
+        run(tmp_path, *TINY)
+
+
+def test_logging_options_do_not_change_a_runs_identity():
+    a = checkpoint.identity(compose(*TINY))
+    b = checkpoint.identity(compose(*TINY, "logging.chunk_size=4096", "experiment.resume=false"))
+    assert a == b and a != checkpoint.identity(compose(*TINY, "seed=1"))
+
+
+def test_a_checkpoint_array_may_only_grow(tmp_path):
+    from rskills.logs import LogReader
+
+    directory = RunDirectory(tmp_path, compose(*TINY))
+    with checkpoint.CountingRecorder(tmp_path / "log.mcap", experiment="x", config={}, seed=0) as rec:
+        directory.start(rec)
+        directory.save({"epoch": 0}, {"a": np.arange(3)})
+        with pytest.raises(ValueError, match="only grow"):
+            directory.save({"epoch": 1}, {"a": np.arange(2)})
+        rec.metrics("/m", time=2.0, x=1)
+        with pytest.raises(ValueError, match="time order"):
+            rec.metrics("/m", time=1.0, x=2)
+    assert len(LogReader(tmp_path / "log.mcap").read("/m")) == 1
+    assert run_experiment  # the CLI entry point is what paths.run calls

@@ -225,7 +225,9 @@ class StrikerExperiment:
     t_hit_max: float = 1.0
     state_source: str = "launch"
     kernel: str = "thesis"
-    record_last_epoch: bool = True
+    record_last_epoch: bool = True  # record the executed trials of the last epoch's test set
+    record_trials: int = 0  # also record every n-th trial (by index; 0: none)
+    record_every: int = 1  # thin recorded trajectories: every k-th executed control block and planned sample
     resume: bool = True  # continue an interrupted run from its last completed epoch; skip a finished one
 
 

@@ -14,8 +14,10 @@ Topics written:
   ``t_hit``, ``state`` (6,) and ``goal`` (13,);
 - ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_cost``,
   ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``;
-- ``/trial/...`` — the executed trajectories, ball and outcome of the last epoch's test trials
-  (:mod:`rskills.sim.trial`), if ``record_last_epoch``.
+- ``/trial/...`` — the planned and executed trajectories, ball, paddle, arm and outcome (:mod:`rskills.sim.trial`)
+  of every ``record_trials``-th trial (by ``index``; 0: none) and, if ``record_last_epoch``, of every test trial
+  of the last epoch; the executed trajectory keeps every ``record_every``-th control block (1: all, at 1200 Hz),
+  the planned swing every ``record_every``-th sample and its last (1: all, at 1 kHz).
 
 Every topic's record times increase, so that a checkpoint (:mod:`experiments.checkpoint`) can cut the log at an
 epoch's end; ``seconds_per_trial`` is the only value that differs between two runs of the same config and seed.
@@ -67,6 +69,29 @@ def make_learner(cfg: DictConfig):
     return SparseCrKR(crkr, cfg.learner.budget, cfg.learner.sparsification)
 
 
+class _Thinned:
+    """A recorder for one trial that also keeps only every ``every``-th sample (and the last) of the planned swing.
+
+    The planned swing (1 kHz, recomputable from the trial's goal) is most of a recorded trial's bytes; every other
+    record goes to ``rec`` unchanged (``run_trial`` thins the executed trajectory itself).
+    """
+
+    def __init__(self, rec: Recorder, every: int) -> None:
+        self.rec, self.every = rec, every
+
+    def trajectory(self, topic: str, t, q, qd=None, qdd=None, **options) -> None:
+        t = np.asarray(t)
+        if options.get("kind") != "planned" or len(t) == 0:
+            self.rec.trajectory(topic, t, q, qd, qdd, **options)
+            return
+        keep = np.unique(np.r_[np.arange(0, len(t), self.every), len(t) - 1])
+        self.rec.trajectory(topic, t[keep], np.asarray(q)[keep], None if qd is None else np.asarray(qd)[keep],
+                            None if qdd is None else np.asarray(qdd)[keep], **options)
+
+    def __getattr__(self, name: str):
+        return getattr(self.rec, name)
+
+
 def _demonstrations(exp: DictConfig, sim: Simulator, thrower: Thrower, kin: Kinematics, planner,
                     bounds: np.ndarray, rng: np.random.Generator) -> tuple[list, list, list]:
     """(states, goals, costs) of ``exp.demonstrations`` successful scripted strikes within the output bounds."""
@@ -100,6 +125,9 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
     exp = cfg.experiment
     if exp.state_source != "launch":
         raise ValueError(f"state_source {exp.state_source!r} is not implemented (only 'launch')")
+    if exp.record_trials < 0 or exp.record_every < 1:
+        raise ValueError(f"experiment.record_trials must be >= 0 (0: none) and experiment.record_every >= 1, got "
+                         f"{exp.record_trials} and {exp.record_every}")
     sim = Simulator()
     kin = Kinematics(sim.model)
     planner = strike.default_planner()
@@ -122,18 +150,22 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
         for s, g, c in zip(states[fitted:], goals[fitted:], costs[fitted:], strict=True):
             learner.add(s, g, c)
 
+    recorder = rec if exp.record_every == 1 else _Thinned(rec, exp.record_every)
     test_positions, test_velocities = test_set(exp.test_throws)
     tests = list(zip(test_positions, test_velocities, strict=True))
 
-    def trial(throw, epoch: int, testing: bool, recorder=None):
+    def trial(throw, epoch: int, testing: bool):
         nonlocal index
+        recorded = (exp.record_trials > 0 and index % exp.record_trials == 0) \
+            or (exp.record_last_epoch and testing and epoch == exp.epochs)
         state = strike.launch_state(throw)
         # the mean can leave the output bounds (zero-mean kernel regression); it is clipped like a sample
         goal = np.clip(learner.predict(state), bounds[:, 0], bounds[:, 1]) if testing \
             else learner.sample(state, rng)
         plan = strike.plan_swing(goal, duration=exp.swing_duration, planner=planner)
         t = index * TRIAL_SPACING
-        outcome = strike.execute(sim, throw, plan, recorder, index=index, time=t)
+        outcome = strike.execute(sim, throw, plan, recorder if recorded else None, record_every=exp.record_every,
+                                 index=index, time=t)
         rec.trial(t, index, epoch=epoch, test=int(testing), hit=outcome.hit, success=outcome.success,
                   cost=float(outcome.cost), executed=outcome.executed, infeasible=int(outcome.infeasible is not None),
                   t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float))
@@ -154,8 +186,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
                     goals.append(np.asarray(goal, dtype=float))
                     costs.append(float(outcome.cost))
                     rec.learner_sample(t, state, goal, float(outcome.cost))
-        recorder = rec if exp.record_last_epoch and epoch == exp.epochs else None
-        test = [trial(throw, epoch, True, recorder)[2] for throw in tests]
+        test = [trial(throw, epoch, True)[2] for throw in tests]
         elapsed = (time.perf_counter() - started) / (len(train) + len(test))
         subset = getattr(learner, "subset", None)
         values = {

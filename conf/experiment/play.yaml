@@ -11,4 +11,5 @@ experiment:
   epochs: 5
   train_throws: 50
   test_throws: 50
+  record_trials: 1  # every trial's trajectories, ball and arm, at the full rate
   resume: false  # `make play` plays anew each time

@@ -57,8 +57,8 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     # samples = the demonstrations + the successful training trials
     train_successes = sum(int(r.outcome["success"]) for r in trials if not r.outcome["test"])
     assert len(first.read("/learner/sample")) == 5 + train_successes == epochs[-1]["samples"]
-    # the executed trajectories of the last epoch's test trials only
-    assert len(first.read("/trial/outcome")) == 10
+    # play records every trial's trajectories at the full rate
+    assert [r.index for r in first.read("/trial/outcome")] == [r.index for r in trials]
     second = run(tmp_path / "b", *SHORT)
 
     def outcomes(reader):
@@ -105,3 +105,41 @@ def test_the_launcher_and_the_number_of_workers_do_not_change_results(tmp_path):
             assert i == j and a.keys() == b.keys()
             for key in a:
                 np.testing.assert_array_equal(a[key], b[key])
+
+
+def test_a_sweep_records_every_nth_trial_and_the_last_test_set_decimated(tmp_path, sim):
+    every, nth = 5, 4
+    config = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=3", "experiment.test_throws=3",
+              "experiment.demonstrations=2", f"experiment.record_trials={nth}", "logging.progress=false")
+    reader = run(tmp_path / "thinned", *config, f"experiment.record_every={every}")
+    full = run(tmp_path / "full", *config, "experiment.record_every=1")
+    trials = {r.index: r.outcome for r in reader.read("/trials")}
+    for a, b in zip(reader.read("/trials"), full.read("/trials"), strict=True):  # recording changes no result
+        assert a.index == b.index and all(np.array_equal(a.outcome[k], b.outcome[k]) for k in a.outcome)
+    last_tests = {i for i, o in trials.items() if o["test"] and o["epoch"] == 2}
+    recorded = [r.index for r in reader.read("/trial/outcome")]
+    assert recorded == sorted({i for i in trials if i % nth == 0} | last_tests)
+    planned = {int(round(r.time / 5.0)): r for r in reader.read("/trial/planned")}
+    executed = {int(round(r.time / 5.0)): r for r in reader.read("/trial/executed")}
+    assert executed and set(executed) <= set(planned) <= set(recorded)
+    for index, record in planned.items():
+        swing = striker.plan_swing(trials[index]["goal"]).swing
+        keep = sorted(set(range(0, len(swing.t), every)) | {len(swing.t) - 1})
+        np.testing.assert_array_equal(record.q, swing.q[keep])  # every 5th sample and the hit
+        np.testing.assert_allclose(record.t, swing.t[keep] - swing.t[0] + record.t[0])
+    full_executed = {int(round(r.time / 5.0)): r for r in full.read("/trial/executed")}
+    assert executed.keys() == full_executed.keys()
+    for index, record in executed.items():  # the start, then every 5th control block
+        whole = full_executed[index]
+        np.testing.assert_array_equal(record.t, np.r_[whole.t[0], whole.t[1::every]])
+        np.testing.assert_array_equal(record.q, np.vstack([whole.q[0], whole.q[1::every]]))
+
+
+def test_recording_can_be_switched_off_and_bad_recording_options_fail(tmp_path):
+    reader = run(tmp_path / "off", "experiment=fig9", "experiment.epochs=1", "experiment.train_throws=2",
+                 "experiment.test_throws=2", "experiment.demonstrations=2", "experiment.record_trials=0",
+                 "experiment.record_last_epoch=false", "logging.progress=false")
+    assert not [t for t in reader.topics() if t.startswith("/trial/")]
+    for bad in ("experiment.record_every=0", "experiment.record_trials=-1"):
+        with pytest.raises(ValueError, match=bad.split("=")[0]):
+            run(tmp_path / "bad", "experiment=fig9", "experiment.epochs=1", bad)

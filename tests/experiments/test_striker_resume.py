@@ -33,13 +33,16 @@ def interrupt_after(monkeypatch, epoch: int) -> None:
 
 
 def content(reader) -> dict:
-    """Every record of every topic, as comparable plain values (wall-clock values and the resume note left out)."""
+    """Every record of every topic as exact, comparable text (NaN equal to NaN), wall-clock values left out."""
+    def exact(value):
+        return repr(np.asarray(value).tolist())  # repr of a float round-trips exactly
+
     def plain(record):
         fields = {k: v for k, v in vars(record).items() if k not in WALL_CLOCK}
         for name in ("values", "outcome", "arrays"):
             if name in fields:
-                fields[name] = {k: np.asarray(v).tolist() for k, v in fields[name].items() if k not in WALL_CLOCK}
-        return {k: np.asarray(v).tolist() if isinstance(v, np.ndarray) else v for k, v in fields.items()}
+                fields[name] = {k: exact(v) for k, v in fields[name].items() if k not in WALL_CLOCK}
+        return {k: exact(v) if isinstance(v, np.ndarray) else v for k, v in fields.items()}
 
     return {topic: [plain(r) for r in reader.read(topic)] for topic in reader.topics()}
 

@@ -97,3 +97,42 @@ def calibrate_damping(sim: Simulator, pair: str, measure: Callable[[Simulator], 
         return 0.5 * (low + high)
     finally:
         sim.model.pair_solref[index] = original
+
+
+CALIBRATION_SPEEDS = (2.0, 5.0, 8.0)
+"""Impact speeds [m/s] over which the paddle's restitution is calibrated (the issue's 2–8 m/s)."""
+CALIBRATION_PHASES = 5
+"""Contact phases averaged over: the contact begins at these fractions of a step (0, 1/5, …, 4/5)."""
+
+
+def drop_bounce_mean(sim: Simulator, drop_height: float = 0.30, phases: int = CALIBRATION_PHASES) -> float:
+    """Mean of :func:`drop_bounce_height` [m] over contact phases (drop heights offset by fractions of the distance
+    the ball falls in one step at impact)."""
+    step = np.sqrt(2 * world.GRAVITY * drop_height) * sim.timestep
+    return float(np.mean([drop_bounce_height(sim, drop_height + step * f) for f in np.arange(phases) / phases]))
+
+
+def paddle_restitution_mean(sim: Simulator, speeds=CALIBRATION_SPEEDS, phases: int = CALIBRATION_PHASES) -> float:
+    """Mean of :func:`paddle_restitution` over ``speeds`` [m/s] and contact phases (gaps offset by fractions of the
+    distance the ball travels in one step)."""
+    return float(np.mean([paddle_restitution(sim, v, gap=0.001 + v * sim.timestep * f)
+                          for v in speeds for f in np.arange(phases) / phases]))
+
+
+def calibrate_contacts(sim: Simulator, drop_target: float = 0.23, restitution_target: float = 0.78,
+                       iterations: int = 30) -> dict[str, float]:
+    """Direct-form dampings [1/s] of ball–table and ball–paddle for the ITTF bounce and the paddle restitution.
+
+    Bisects :func:`drop_bounce_mean` to ``drop_target`` [m] (pair ``ball_table``) and
+    :func:`paddle_restitution_mean` to ``restitution_target`` (pair ``ball_paddle``), at the model's timestep and
+    stiffness; the model is left unchanged. The values in :mod:`rskills.sim.contacts` come from this call.
+
+    Returns
+    -------
+    dict
+        ``{"ball_table": damping, "ball_paddle": damping}``.
+    """
+    return {"ball_table": calibrate_damping(sim, "ball_table", drop_bounce_mean, drop_target,
+                                            iterations=iterations),
+            "ball_paddle": calibrate_damping(sim, "ball_paddle", paddle_restitution_mean, restitution_target,
+                                             iterations=iterations)}

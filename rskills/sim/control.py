@@ -9,7 +9,7 @@ with ``ID`` MuJoCo's inverse dynamics (``mj_inverse`` on a scratch ``MjData``: m
 Coriolis, gravity, joint damping) evaluated along the reference, so that the PD term only corrects errors.
 
 Fast path. The reference is sampled at the midpoint of control blocks of ``substeps`` physics steps (default
-2, i.e. 1/1200 s); in each block MuJoCo itself evaluates the PD at every physics step (the actuators as affine
+3, i.e. 1/600 s); in each block MuJoCo itself evaluates the PD at every physics step (the actuators as affine
 servos, as :meth:`Simulator.step_pd` sets them up) with the inverse-dynamics torque as a held feedforward, so the
 only Python per block is two small array writes and one ``mj_step`` call. Inverse dynamics is computed every
 ``feedforward_stride`` blocks and interpolated linearly in between (it is smooth along a smooth reference).
@@ -22,6 +22,7 @@ Torques are not refused: they are clipped by MuJoCo (``forcerange``) and the cli
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import mujoco
@@ -29,20 +30,22 @@ import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import arm, world
-from rskills.sim.simulator import Simulator
+from rskills.sim.simulator import Simulator, as_slice
 
 KP = np.array([300.0, 400.0, 150.0, 15.0, 25.0, 10.0])
 """Default position gains [N·m/rad] (natural frequency ≈ 40 rad/s for the arm's inertia at ``HOME``)."""
 KD = np.array([10.0, 14.0, 5.0, 0.5, 0.8, 0.35])
 """Default velocity gains [N·m·s/rad] (damping ratio ≈ 0.8)."""
-SUBSTEPS = 2
-"""Physics steps per control block (1/1200 s at the 1/2400 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
+SUBSTEPS = 3
+"""Physics steps per control block (1/600 s at the 1/1800 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
 FEEDFORWARD_STRIDE = 4
 """Control blocks between two inverse-dynamics evaluations (linear interpolation in between)."""
 POSITION_TOLERANCE = 1e-6
 """[rad] beyond the joint limits still accepted (QPMP meets its limits to 1e-7)."""
 VELOCITY_TOLERANCE = 1e-3
 """[rad/s] beyond :data:`arm.VELOCITY_LIMIT` still accepted."""
+_STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
+"""``mj_getState`` signature of the state the controller logs: qpos then qvel."""
 FAR_AWAY = np.array([50.0, 50.0, 50.0])
 """Where scratch computations put the ball [m] (no contacts, no coupling)."""
 
@@ -99,13 +102,6 @@ def check_swing(swing: Trajectory, *, position_tolerance: float = POSITION_TOLER
         k, j = np.argwhere(fast)[0]
         raise SwingRefused(f"swing exceeds the velocity limit {arm.VELOCITY_LIMIT} rad/s at sample {k} "
                            f"(t = {t[k]:.4f} s): j{j + 1} = {qd[k, j]:.4f} rad/s")
-
-
-def _as_slice(index: np.ndarray) -> slice | np.ndarray:
-    """``index`` as a slice if it is a contiguous run (basic indexing gives views), else itself."""
-    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
-        return slice(int(index[0]), int(index[0]) + len(index))
-    return index
 
 
 def block_ends(start: int, stop: int, substeps: int) -> np.ndarray:
@@ -171,7 +167,7 @@ class BlockLog:
         Ball state [m], [m/s].
     paddle_position : (K, 3) array
         Paddle centre [m] as MuJoCo last computed it: the kinematics of the block's last physics step, i.e. one
-        step (1/2400 s) behind ``q`` (for the log and the viewer; the referee uses exact kinematics of ``q``).
+        step (1/1800 s) behind ``q`` (for the log and the viewer; the referee uses exact kinematics of ``q``).
     torque : (K, 6) array
         Commanded (unclipped) torque [N·m] at the block's first physics step.
     """
@@ -272,18 +268,27 @@ class ArmController:
         ball = m.joint("ball")
         self._ball_q, self._ball_v = int(ball.qposadr[0]), int(ball.dofadr[0])
         self._paddle_site = sim.model.site("paddle_centre").id
-        self._qsl, self._vsl, self._asl = _as_slice(self._qadr), _as_slice(self._vadr), _as_slice(self._act)
+        self._qsl, self._vsl, self._asl = as_slice(self._qadr), as_slice(self._vadr), as_slice(self._act)
         if not all(isinstance(x, slice) for x in (self._qsl, self._vsl, self._asl)):
             raise ValueError("the arm's joints and actuators must have contiguous addresses (views on the hot path)")
-        self._scratch = mujoco.MjData(m)
+        # Inverse dynamics on a copy without contact detection: the reference is collision-free (a colliding swing
+        # is refused before execution) and the ball is far away, so mj_inverse's collision pass finds nothing and
+        # only costs time (about a third of mj_inverse); the torques are the same.
+        self._id_model = copy.copy(m)
+        self._id_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+        self._scratch = mujoco.MjData(self._id_model)
         self._scratch.qpos[self._ball_q:self._ball_q + 3] = FAR_AWAY
         self._scratch.qpos[self._ball_q + 3] = 1.0
 
     # ------------------------------------------------------------------------------------- reference
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """Joint torques [N·m] (K, 6) realising accelerations ``qdd`` at states ``(q, qd)``, each (K, 6)."""
-        m, d = self.sim.model, self._scratch
+        """Joint torques [N·m] (K, 6) realising accelerations ``qdd`` at states ``(q, qd)``, each (K, 6).
+
+        MuJoCo's ``mj_inverse`` (mass matrix with armature, bias, joint damping, joint limits; no contacts) on a copy
+        of the simulator's model taken when the controller was built.
+        """
+        m, d = self._id_model, self._scratch
         out = np.empty((len(q), 6))
         qpos, qvel, qacc = d.qpos[self._qsl], d.qvel[self._vsl], d.qacc[self._vsl]
         force, inverse = d.qfrc_inverse[self._vsl], mujoco.mj_inverse
@@ -343,14 +348,14 @@ class ArmController:
         steps = np.diff(np.concatenate([[round(d.time / m.opt.timestep)], ends])).tolist()
         if min(steps) < 1:
             raise ValueError("block ends must be after the simulator's current step and increasing")
-        # views bound once (slices where the addresses are contiguous): the loop is the hot path
-        qpos, qvel = d.qpos[self._qsl], d.qvel[self._vsl]
-        ball_p, ball_v = d.qpos[self._ball_q:self._ball_q + 3], d.qvel[self._ball_v:self._ball_v + 3]
+        # views bound once (slices where the addresses are contiguous): the loop is the hot path, and one
+        # mj_getState per block (qpos and qvel together) is cheaper than copying four slices
         paddle_p = d.site_xpos[self._paddle_site]
         bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
-        qs, qds = np.empty((k_total + 1, 6)), np.empty((k_total + 1, 6))
-        bp, bvel, pp = np.empty((k_total, 3)), np.empty((k_total, 3)), np.empty((k_total, 3))
-        qs[0], qds[0] = qpos, qvel
+        states = np.empty((k_total + 1, m.nq + m.nv))
+        pp = np.empty((k_total, 3))
+        spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
+        get(m, d, states[0], spec)
         stopped = had_contacts = False
         step, contacts = mujoco.mj_step, watch is not None
         k = 0
@@ -358,10 +363,7 @@ class ArmController:
             bias_col[:] = bias[k]
             ctrl[:] = q_ref[k]
             step(m, d, steps[k])
-            qs[k + 1] = qpos
-            qds[k + 1] = qvel
-            bp[k] = ball_p
-            bvel[k] = ball_v
+            get(m, d, states[k + 1], spec)
             pp[k] = paddle_p
             if contacts and (d.ncon or had_contacts):  # also once after contacts end
                 had_contacts = bool(d.ncon)
@@ -369,8 +371,12 @@ class ArmController:
                     stopped = True
                     break
         n = k + 1
+        qpos, qvel = states[:n + 1, :m.nq], states[:n + 1, m.nq:]
+        qs, qds = qpos[:, self._qsl], qvel[:, self._vsl]
+        bp = qpos[1:, self._ball_q:self._ball_q + 3]
+        bvel = qvel[1:, self._ball_v:self._ball_v + 3]
         torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau_ff[:n]
-        return BlockLog(ends[:n].copy(), qs[1:n + 1], qds[1:n + 1], bp[:n], bvel[:n], pp[:n], torque), stopped
+        return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp.copy(), bvel.copy(), pp[:n], torque), stopped
 
     def _servo_mode(self) -> None:
         """Actuators as affine servos with this controller's gains, exactly as :meth:`Simulator.step_pd` sets them

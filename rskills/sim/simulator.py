@@ -9,6 +9,7 @@ for one control step, so equal inputs give equal trajectories (``tests/sim/test_
 from __future__ import annotations
 
 import copy
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -46,6 +47,23 @@ def _vector(name: str, value, size: int) -> np.ndarray:
     return array
 
 
+def _vector6(name: str, value) -> np.ndarray:
+    """``value`` as a (6,) float array (itself if it already is one); finiteness is left to the caller."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (6,):
+        return value
+    array = np.asarray(value, dtype=float)
+    if array.shape != (6,):
+        raise ValueError(f"{name} must have shape (6,), got {array.shape}")
+    return array
+
+
+def as_slice(index: np.ndarray) -> slice | np.ndarray:
+    """``index`` as a slice if it is a contiguous run (basic indexing gives views and is faster), else itself."""
+    if len(index) and np.array_equal(index, np.arange(index[0], index[0] + len(index))):
+        return slice(int(index[0]), int(index[0]) + len(index))
+    return index
+
+
 def _count(n) -> int:
     if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 1:
         raise ValueError(f"n must be a positive integer, got {n!r}")
@@ -72,6 +90,7 @@ class Simulator:
         self._ball_q = int(ball.qposadr[0])
         self._ball_v = int(ball.dofadr[0])
         self._act = np.array([m.actuator(a).id for a in arm.ACTUATOR_NAMES])
+        self._vsl, self._asl = as_slice(self._vadr), as_slice(self._act)
         self._paddle_site = m.site("paddle_centre").id
         self._paddle_geom = m.geom("paddle").id
         self._ball_geom = m.geom("ball").id
@@ -81,7 +100,6 @@ class Simulator:
         self._servo = False  # actuators as torque motors (False) or as PD servos (True, see step_pd)
         self._gains_key = None
         self._servo_gains = (np.zeros(6), np.zeros(6))
-        self._biasprm0 = np.zeros(6)
         self._ctrl_bound = np.minimum(-self.ctrl_low, self.ctrl_high)
 
     @classmethod
@@ -167,9 +185,8 @@ class Simulator:
         n : int
             Number of physics steps.
         """
-        q_ref = _vector("q_ref", q_ref, 6)
-        qd_ref = _vector("qd_ref", qd_ref, 6)
-        tau = 0.0 if feedforward is None else _vector("feedforward", feedforward, 6)
+        # The hot path of a trial (one call per control block): cheap checks, views, no copies.
+        q_ref, qd_ref = _vector6("q_ref", q_ref), _vector6("qd_ref", qd_ref)
         gains = (kp, kd)
         if gains != self._gains_key:  # new gains: check them and write them to the model
             kp_v = np.broadcast_to(np.asarray(kp, dtype=float), (6,)).copy()
@@ -180,20 +197,27 @@ class Simulator:
             self._servo = False
             self._gains_key = gains if np.isscalar(kp) and np.isscalar(kd) else None
         kp_v, kd_v = self._servo_gains
-        if np.any(np.abs(q_ref) > self._ctrl_bound):
+        bias = kd_v * qd_ref
+        if feedforward is not None:
+            bias += _vector6("feedforward", feedforward)
+        if not (np.abs(q_ref) <= self._ctrl_bound).all():  # also catches NaN and ±inf
+            _vector("q_ref", q_ref, 6)
             raise ValueError(f"q_ref is out of the actuators' control range ±{self._ctrl_bound}, got {q_ref}")
+        if not math.isfinite(bias @ bias):  # a non-finite qd_ref or feedforward (one dot is cheaper): name it
+            _vector("qd_ref", qd_ref, 6)
+            if feedforward is not None:
+                _vector("feedforward", feedforward, 6)
         n = _count(n)
+        m, asl = self.model, self._asl
         if not self._servo:
-            m, act = self.model, self._act
-            m.actuator_gainprm[act, 0] = kp_v
-            m.actuator_biasprm[act, 1] = -kp_v
-            m.actuator_biasprm[act, 2] = -kd_v
-            m.actuator_biastype[act] = mujoco.mjtBias.mjBIAS_AFFINE
+            m.actuator_gainprm[asl, 0] = kp_v
+            m.actuator_biasprm[asl, 1] = -kp_v
+            m.actuator_biasprm[asl, 2] = -kd_v
+            m.actuator_biastype[asl] = mujoco.mjtBias.mjBIAS_AFFINE
             self._servo = True
-        self._biasprm0[:] = tau + kd_v * qd_ref
-        self.model.actuator_biasprm[self._act, 0] = self._biasprm0
-        self.data.ctrl[self._act] = q_ref
-        mujoco.mj_step(self.model, self.data, nstep=n)
+        m.actuator_biasprm[asl, 0] = bias
+        self.data.ctrl[asl] = q_ref
+        mujoco.mj_step(m, self.data, n)
 
     def _torque_mode(self) -> None:
         """Turn the actuators back into plain torque motors (gain 1, no bias)."""
@@ -238,7 +262,7 @@ class Simulator:
 
     def gravity_torques(self) -> np.ndarray:
         """Bias torques [N·m] (gravity, Coriolis, centrifugal) on j1…j6 at the current state, (6,)."""
-        return self.data.qfrc_bias[self._vadr].copy()
+        return self.data.qfrc_bias[self._vsl].copy()
 
     def contacts(self) -> list[Contact]:
         """Every active contact."""

@@ -1,6 +1,6 @@
 """One table-tennis trial on the fast path: throw, wait, swing, follow the ball to its next bounce, referee.
 
-Timeline (simulated time from the launch, in physics steps of 1/2400 s):
+Timeline (simulated time from the launch, in physics steps of 1/1800 s):
 
 1. reset: the ball at its launch state, the arm at the swing's first sample;
 2. wait until ``t_start``, holding the swing's first pose (PD + gravity torques, blocks of ``idle_substeps``);
@@ -39,7 +39,7 @@ TIME_LIMIT = 3.0
 BRAKE_DURATION = 0.5
 """Follow-through braking time after the swing [s] (5 time constants of 0.1 s)."""
 _RUNNERS: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
-IDLE_SUBSTEPS = 4
+IDLE_SUBSTEPS = 5
 """Physics steps per block while the arm holds still (a ball contact lasts ≥ 7 steps, so none is missed)."""
 
 

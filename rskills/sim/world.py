@@ -16,7 +16,7 @@ top at ``z`` = :data:`BASE_HEIGHT` = 0.762 m.
   robot at the table's very end (``y`` = 0) half of them would land past the end; with the table centred on
   ``x`` = 0 some would land off its side. Numbers: ``tests/sim/test_thrower.py``.
 
-Physics options: timestep 1/2400 s (divides the cameras' 1/120 s: 20 steps a frame), Euler integration (explicit
+Physics options: timestep 1/1800 s (divides the cameras' 1/120 s: 15 steps a frame), Euler integration (explicit
 joint damping: ``eulerdamp`` off, stable for the small damping used), pyramidal
 cones, Newton solver, ``noslip_iterations = 0`` (dm_control composer's default arena sets 5, ten times slower),
 air with density 1.293 kg/m³ and viscosity 1.81e-5 Pa·s acting on the ball through MuJoCo's ellipsoid fluid model
@@ -38,13 +38,15 @@ from rskills.perception.ball_model import (  # one ball, one air
 )
 from rskills.sim import arm, contacts
 
-TIMESTEP = 1.0 / 2400.0
-"""Physics timestep [s]; 20 steps make one 1/120 s camera frame. A contact's restitution depends on where in a
-step it begins (the explicit spring, ω·h ≈ 0.42 here); 1/1800 s is 1.3× faster but doubles that scatter to
-±0.05, and 1/1200 s would need contacts soft enough for a fast ball to tunnel through the paddle."""
+TIMESTEP = 1.0 / 1800.0
+"""Physics timestep [s]; 15 steps make one 1/120 s camera frame, 3 one 1/600 s composer control step. A contact's
+restitution depends on where in a step it begins (the explicit spring): the ball contacts' stiffness is chosen for
+ω·h ≈ 0.42 (:data:`contacts.CONTACT_STIFFNESS`), which keeps that scatter at ±0.03. 1/2400 s with the same ω·h
+gives the same contacts at 1.33× the cost; 1/1200 s would need contacts soft enough for a fast ball to tunnel
+through the paddle."""
 CAMERA_RATE = 120.0
 """Motion-capture rate [Hz]."""
-STEPS_PER_FRAME = 20
+STEPS_PER_FRAME = 15
 """``round(1 / (CAMERA_RATE * TIMESTEP))``."""
 AIR_VISCOSITY = 1.81e-5
 """[Pa·s]."""

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from rskills.sim import TIMESTEP, drop_bounce_height, paddle_restitution
+from rskills.sim.calibration import drop_bounce_mean, paddle_restitution_mean
 
 
 def test_drop_from_30_cm_bounces_to_23_cm(sim):
@@ -27,3 +28,11 @@ def test_paddle_restitution(sim, speed):
 def test_bad_speed(sim):
     with pytest.raises(ValueError, match="speed"):
         paddle_restitution(sim, 0.0)
+
+
+def test_contacts_are_calibrated_at_this_timestep(sim):
+    """The dampings in contacts.py are what calibrate_contacts gives at the world's timestep and stiffness: the
+    phase-averaged targets are met (measured: off by 4e-5 and 3e-5); a damping off by 1 [1/s] would miss them by
+    ≈ 9e-4 and 1.5e-3."""
+    assert drop_bounce_mean(sim) == pytest.approx(0.23, abs=5e-4)
+    assert paddle_restitution_mean(sim) == pytest.approx(0.78, abs=8e-4)

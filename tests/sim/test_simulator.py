@@ -46,6 +46,21 @@ def test_bad_reset_raises(sim):
         sim.step_pd(HOME, np.zeros(6), -1.0, 1.0)
 
 
+@pytest.mark.parametrize("field, args", [
+    ("q_ref", (np.full(6, np.nan), np.zeros(6), None)), ("q_ref", ([0, 0, 0, 0, 0, np.inf], np.zeros(6), None)),
+    ("q_ref", (np.zeros(5), np.zeros(6), None)), ("qd_ref", (HOME, np.full(6, np.nan), None)),
+    ("qd_ref", (HOME, np.zeros((6, 1)), None)), ("feedforward", (HOME, np.zeros(6), [0, 0, np.inf, 0, 0, 0])),
+    ("feedforward", (HOME, np.zeros(6), np.zeros(7)))])
+def test_bad_step_pd_inputs_raise_naming_the_input(sim, field, args):
+    sim.reset()
+    q_ref, qd_ref, feedforward = args
+    with pytest.raises(ValueError, match=field):
+        sim.step_pd(q_ref, qd_ref, 100.0, 2.0, feedforward)
+    with pytest.raises(ValueError, match="control range"):
+        sim.step_pd(np.full(6, 20.0), np.zeros(6), 100.0, 2.0)
+    assert sim.time == 0.0  # nothing was stepped
+
+
 def test_readings(sim):
     p, v = throws(1)
     sim.reset(p[0], v[0], q=HOME)

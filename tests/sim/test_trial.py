@@ -15,7 +15,7 @@ from rskills.sim.trial import run_trial
 from rskills.sim.world import NET_Y
 
 MAX_TRACKING_ERROR = 2e-3
-"""[rad] per joint over a swing (measured: ≤ 0.93 mrad over the 48 executed scripted strikes of the test set)."""
+"""[rad] per joint over a swing (measured: ≤ 1.22 mrad over the executed scripted strikes of the test set)."""
 
 
 @pytest.fixture(scope="module")

@@ -1,0 +1,41 @@
+"""The trial controller's inverse dynamics and its logged state."""
+
+import mujoco
+import numpy as np
+
+from rskills.sim import HOME, Q_MAX, Q_MIN
+from rskills.sim import test_set as throws
+from rskills.sim.control import FAR_AWAY, ArmController
+
+
+def test_inverse_dynamics_equals_mj_inverse_on_the_simulators_own_model(sim):
+    """The controller's contact-free copy of the model gives MuJoCo's inverse dynamics bit for bit."""
+    ctl = ArmController(sim)
+    rng = np.random.default_rng(3)
+    q = HOME + rng.uniform(-0.3, 0.3, (20, 6))
+    qd, qdd = rng.uniform(-2, 2, (20, 6)), rng.uniform(-30, 30, (20, 6))
+    m = sim.model
+    d = mujoco.MjData(m)
+    ball = m.joint("ball")
+    d.qpos[ball.qposadr[0]:ball.qposadr[0] + 4] = (*FAR_AWAY, 1.0)
+    expected = np.empty((20, 6))
+    for k in range(20):
+        d.qpos[:6], d.qvel[:6], d.qacc[:6] = q[k], qd[k], qdd[k]
+        mujoco.mj_inverse(m, d)
+        expected[k] = d.qfrc_inverse[:6]
+    assert np.all((q >= Q_MIN) & (q <= Q_MAX))
+    np.testing.assert_array_equal(ctl.inverse_dynamics(q, qd, qdd), expected)
+
+
+def test_logged_state_is_the_simulators_state(sim):
+    """The block log (read with mj_getState) holds the joints and ball of the simulator at each block's end."""
+    p, v = throws(1)
+    ctl = ArmController(sim)
+    sim.reset(p[0], v[0], q=HOME)
+    ends = np.arange(3, 31, 3)
+    log, _ = ctl.run(ends, *ctl.hold_reference(HOME, len(ends)))
+    np.testing.assert_array_equal(log.q[-1], sim.joint_positions())
+    np.testing.assert_array_equal(log.qd[-1], sim.joint_velocities())
+    np.testing.assert_array_equal(log.ball_position[-1], sim.ball_position())
+    np.testing.assert_array_equal(log.ball_velocity[-1], sim.ball_velocity())
+    assert log.q.shape == (len(ends), 6) and log.ball_position.shape == (len(ends), 3)

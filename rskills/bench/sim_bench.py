@@ -59,7 +59,7 @@ def composer_trial(env, throw) -> None:
     env.task.set_next_throw(*throw)
     ts = env.reset()
     bias = env.physics.named.data.qfrc_bias
-    names = [f"j{i}" for i in range(1, 7)]
+    names = [f"arm/j{i}" for i in range(1, 7)]  # the composer model prefixes the arm entity's names
     while not ts.last():
         o = ts.observation
         ts = env.step(KP * (HOME - o["joint_positions"]) - KD * o["joint_velocities"] + bias[names])

@@ -1,4 +1,8 @@
-"""The BioRob X6 arm and its paddle, as an MJCF ``<body>`` tree (a string for :mod:`rskills.sim.world`).
+"""The BioRob X6 arm and its paddle: its constants (the one source of the BioRob's values) and its MJCF model.
+
+The constants below are the defaults of :data:`rskills.sim.robots.BIOROB`; :func:`arm_xml` builds the arm's MJCF
+from a :class:`~rskills.sim.robots.RobotSpec` (its limits), and :class:`rskills.sim.entities.Arm` makes it a
+composer entity.
 
 Geometry follows the thesis code's BioRob V3 X6 model: link offsets 0.276, 0.307, 0.130, 0.181, 0.126 (with a
 0.018 m lateral offset) and 0.012 m, then a tool frame 0.11 m further out, where the paddle's centre sits.
@@ -24,11 +28,18 @@ hand's ``z`` axis, as on a racket.
 Collision groups: every arm geom (paddle included) has ``contype = 2, conaffinity = 3`` so that the arm collides
 with itself (non-adjacent links) and with the table, net and floor (``contype = 1``); the ball
 (``contype = conaffinity = 0``) touches things only through the explicit ``<pair>`` elements of the world.
+Attached to the world, the arm's names get the prefix ``arm/`` (``arm/j1``) in the composer model; the fast path's
+model uses the names above (:func:`rskills.sim.world.world_xml`).
 """
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from rskills.sim.robots import RobotSpec
 
 LINK_OFFSETS = (0.276, 0.307, 0.130, 0.181, 0.126, 0.012)
 """Distances [m] along the chain from the base to joints j2…j6 and then to the flange (thesis code)."""
@@ -90,22 +101,28 @@ def _capsule(name: str, length: float, radius: float, mass: float, start: float 
             f'rgba="0.7 0.7 0.75 1"/>')
 
 
-def arm_xml(base_position: np.ndarray) -> str:
-    """The arm's ``<body>`` tree with joints ``j1``…``j6``, the paddle and the site ``paddle_centre``.
+def arm_xml(robot: RobotSpec) -> str:
+    """The arm's MJCF model (``<mujoco model="arm">``): the ``<body>`` tree and its torque motors.
+
+    Bodies ``base``, ``link1``…``link6``; joints ``j1``…``j6`` with the robot's position limits; the paddle and
+    the site ``paddle_centre``; motors ``a1``…``a6`` limited to the robot's effort limits [N·m]. The base frame is
+    the model's origin: the world attaches the model at :data:`rskills.sim.world.BASE_POSITION`.
 
     Parameters
     ----------
-    base_position : (3,) array
-        Position [m] of the arm's base frame in the world (the base frame is axis-aligned with the world).
+    robot : RobotSpec
+        A robot with ``model == "biorob"`` (six joints): its limits replace this module's defaults.
 
     Returns
     -------
     str
-        An MJCF fragment for ``<worldbody>``.
+        A complete MJCF document (the arm entity's model).
     """
-    base = " ".join(_f(v) for v in base_position)
+    if robot.model != "biorob" or robot.dofs != 6:
+        raise ValueError(f"robot {robot.name}: the BioRob arm needs model 'biorob' and 6 joints, got model "
+                         f"{robot.model!r} with {robot.dofs}")
     offsets = list(LINK_OFFSETS)
-    parts = [f'<body name="base" pos="{base}">',
+    parts = ['<mujoco model="arm">', '<compiler angle="radian"/>', "<worldbody>", '<body name="base">',
              '<geom name="base" type="cylinder" size="0.06 0.01" pos="0 0 0.01" contype="0" conaffinity="0" '
              'mass="1" rgba="0.3 0.3 0.3 1"/>']
     # link1: base to shoulder (j2), lifted a little off the mount so that it never touches the table
@@ -116,7 +133,8 @@ def arm_xml(base_position: np.ndarray) -> str:
         name = f"link{i + 1}"
         jname = JOINT_NAMES[i]
         parts.append(f'<body name="{name}" pos="{body_pos[i]}">')
-        parts.append(f'<joint name="{jname}" type="hinge" axis="{_AXES[i]}" range="{_f(Q_MIN[i])} {_f(Q_MAX[i])}" '
+        parts.append(f'<joint name="{jname}" type="hinge" axis="{_AXES[i]}" '
+                     f'range="{_f(robot.q_min[i])} {_f(robot.q_max[i])}" '
                      f'limited="true" damping="{_f(JOINT_DAMPING)}" armature="{_f(JOINT_ARMATURE)}"/>')
         if i == 0:
             parts.append(_capsule(name, lengths[0], LINK_RADII[0], LINK_MASSES[0], start=0.02))
@@ -136,12 +154,10 @@ def arm_xml(base_position: np.ndarray) -> str:
                  f'contype="{ARM_CONTYPE}" conaffinity="{ARM_CONAFFINITY}" rgba="0.8 0.1 0.1 1"/>')
     parts.append(f'<site name="paddle_centre" pos="0 0 {_f(tool)}" euler="-1.5707963267948966 0 0" '
                  'size="0.005"/>')
-    return "\n".join(parts + ["</body>"] * 7)  # six links and the base
-
-
-def actuators_xml() -> str:
-    """Torque motors ``a1``…``a6`` on ``j1``…``j6``, limited to :data:`EFFORT_LIMIT` [N·m]."""
-    return "\n".join(
-        f'<motor name="{a}" joint="{j}" gear="1" ctrllimited="true" ctrlrange="{_f(-e)} {_f(e)}" '
-        f'forcelimited="true" forcerange="{_f(-e)} {_f(e)}"/>'
-        for a, j, e in zip(ACTUATOR_NAMES, JOINT_NAMES, EFFORT_LIMIT))
+    parts += ["</body>"] * 7  # six links and the base
+    parts += ["</worldbody>", "<actuator>"]
+    parts += [f'<motor name="{a}" joint="{j}" gear="1" ctrllimited="true" ctrlrange="{_f(-e)} {_f(e)}" '
+              f'forcelimited="true" forcerange="{_f(-e)} {_f(e)}"/>'
+              for a, j, e in zip(ACTUATOR_NAMES, JOINT_NAMES, robot.effort_limit)]
+    parts += ["</actuator>", "</mujoco>"]
+    return "\n".join(parts)

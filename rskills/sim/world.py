@@ -37,6 +37,7 @@ from rskills.perception.ball_model import (  # one ball, one air
     GRAVITY,
 )
 from rskills.sim import arm, contacts
+from rskills.sim.robots import BIOROB, RobotSpec
 
 TIMESTEP = 1.0 / 1800.0
 """Physics timestep [s]; 15 steps make one 1/120 s camera frame, 3 one 1/600 s composer control step. A contact's
@@ -99,18 +100,27 @@ def _v(values) -> str:
     return " ".join(_f(v) for v in values)
 
 
-def _pair(name: str, other: str, p: contacts.PairParameters) -> str:
-    return (f'<pair name="{name}" geom1="ball" geom2="{other}" condim="{p.condim}" friction="{_v(p.friction)}" '
-            f'solref="{_v(p.solref)}" solimp="{_v(contacts.SOLIMP)}"/>')
+def flat_name(name: str, scopes: tuple[str, ...]) -> str:
+    """``name`` without an attached entity's prefix: ``"arm/j1"`` → ``"j1"``, a frame ``"ball/"`` → ``"ball"``.
+
+    Names outside ``scopes`` (the attached models' names) are returned unchanged.
+    """
+    scope, slash, rest = name.partition("/")
+    if slash and scope in scopes:
+        return rest or scope
+    return name
 
 
-@functools.cache
-def world_xml() -> str:
-    """The complete MJCF of the world (same string every call).
+def pair_attributes(p: contacts.PairParameters) -> dict[str, object]:
+    """The attributes of a ball ``<pair>`` with parameters ``p`` (for ``mjcf`` ``contact.add("pair", ...)``)."""
+    return {"condim": p.condim, "friction": p.friction, "solref": p.solref, "solimp": contacts.SOLIMP}
 
-    Named elements: joints ``j1``…``j6`` and the free joint ``ball``; actuators ``a1``…``a6``; geoms ``ball``,
-    ``table``, ``net``, ``floor``, ``paddle``, ``handle``, ``link1``…``link6``; site ``paddle_centre``; bodies
-    ``ball``, ``base``, ``link1``…``link6``; ball pairs as in :data:`BALL_PAIRS`.
+
+def arena_xml() -> str:
+    """The arena's MJCF: the world's options, lights and camera, floor, table and net, and the arm's mount.
+
+    Named elements: geoms ``floor``, ``table``, ``net``; site ``arm_mount`` at :data:`BASE_POSITION` (where
+    :class:`rskills.sim.entities.TableTennisArena` attaches the arm); light ``top``; camera ``side``.
     """
     top = TABLE_HEIGHT
     table_pos = (TABLE_CENTRE_X, TABLE_CENTRE_Y, top - TABLE_THICKNESS / 2)
@@ -118,7 +128,6 @@ def world_xml() -> str:
     net_pos = (TABLE_CENTRE_X, NET_Y, top + NET_HEIGHT / 2)
     net_size = (TABLE_WIDTH / 2 + NET_OVERHANG, NET_THICKNESS / 2, NET_HEIGHT / 2)
     static = 'contype="1" conaffinity="0"'
-    pairs = "\n".join(_pair(name, other, p) for name, (other, p) in BALL_PAIRS.items())
     return f"""<mujoco model="rskills_table_tennis">
 <compiler angle="radian" autolimits="true"/>
 <option timestep="{_f(TIMESTEP)}" gravity="0 0 {_f(-GRAVITY)}" density="{_f(AIR_DENSITY)}"
@@ -133,19 +142,46 @@ def world_xml() -> str:
 <geom name="floor" type="plane" size="5 5 0.1" {static} rgba="0.5 0.55 0.5 1"/>
 <geom name="table" type="box" pos="{_v(table_pos)}" size="{_v(table_size)}" {static} rgba="0.1 0.2 0.5 1"/>
 <geom name="net" type="box" pos="{_v(net_pos)}" size="{_v(net_size)}" {static} rgba="1 1 1 0.6"/>
-{arm.arm_xml(BASE_POSITION)}
-<body name="ball" pos="{_v(BALL_PARK)}">
-<freejoint name="ball"/>
-<inertial pos="0 0 0" mass="{_f(BALL_MASS)}" diaginertia="{_v([BALL_INERTIA] * 3)}"/>
-<geom name="ball" type="sphere" size="{_f(BALL_RADIUS)}" contype="0" conaffinity="0" fluidshape="ellipsoid"
-      fluidcoef="{_v(FLUIDCOEF)}" rgba="1 0.6 0.1 1"/>
-</body>
+<site name="arm_mount" pos="{_v(BASE_POSITION)}"/>
 </worldbody>
-<contact>
-{pairs}
-</contact>
-<actuator>
-{arm.actuators_xml()}
-</actuator>
 </mujoco>
 """
+
+
+def ball_xml() -> str:
+    """The ball's MJCF (``<mujoco model="ball">``): geom ``ball``, a hollow shell of :data:`BALL_MASS` with drag.
+
+    The geom sits in the model's worldbody: the arena attaches it as a free entity (the attachment frame carries
+    the free joint), dm_control's idiom for props. ``shellinertia`` gives the thin shell's (2/3) m r².
+    """
+    return f"""<mujoco model="ball">
+<compiler angle="radian"/>
+<worldbody>
+<geom name="ball" type="sphere" size="{_f(BALL_RADIUS)}" mass="{_f(BALL_MASS)}" shellinertia="true"
+      contype="0" conaffinity="0" fluidshape="ellipsoid" fluidcoef="{_v(FLUIDCOEF)}" rgba="1 0.6 0.1 1"/>
+</worldbody>
+</mujoco>
+"""
+
+
+@functools.cache
+def world_xml(robot: RobotSpec = BIOROB) -> str:
+    """The complete MJCF of the world with ``robot``'s arm, flat-named for the fast path (same string every call).
+
+    It is the composed world of :func:`rskills.sim.entities.build_world` (arena, arm entity, ball entity, ball
+    pairs) with the entities' name prefixes removed (``arm/j1`` → ``j1``, the ball's frame and free joint
+    ``ball/`` → ``ball``), so it compiles to the composer environment's model up to names.
+
+    Named elements: joints ``j1``…``j6`` and the free joint ``ball``; actuators ``a1``…``a6``; geoms ``ball``,
+    ``table``, ``net``, ``floor``, ``paddle``, ``handle``, ``link1``…``link6``; site ``paddle_centre``; bodies
+    ``ball``, ``arm`` (the arm's mount frame), ``base``, ``link1``…``link6``; ball pairs as in
+    :data:`BALL_PAIRS`.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+        A simulated robot (default :data:`rskills.sim.robots.BIOROB`).
+    """
+    from rskills.sim import entities  # composes with dm_control's mjcf, which imports this module
+
+    return entities.flat_xml(entities.build_world(robot).arena)

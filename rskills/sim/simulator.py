@@ -1,7 +1,9 @@
 """The fast path: raw ``mujoco.MjModel`` / ``MjData`` of the world, with a small, checked API.
 
-Same model as the composer environment (:func:`rskills.sim.environment.make_env`): by default both compile
-:func:`rskills.sim.world.world_xml`, and :meth:`Simulator.from_physics` wraps a composer physics' own model.
+Same model as the composer environment (:func:`rskills.sim.environment.make_env`): both are built from the composed
+world of :func:`rskills.sim.entities.build_world`; the fast path compiles it with flat names
+(:func:`rskills.sim.world.world_xml`: ``j1`` rather than ``arm/j1``), and :meth:`Simulator.from_physics` wraps a
+composer physics' own model. Names are resolved once, in the constructor.
 Stepping is ``mujoco.mj_step`` with the controls held for ``n`` steps, exactly what the composer environment does
 for one control step, so equal inputs give equal trajectories (``tests/sim/test_environment.py``).
 """
@@ -9,13 +11,15 @@ for one control step, so equal inputs give equal trajectories (``tests/sim/test_
 from __future__ import annotations
 
 import copy
+import functools
 import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from rskills.sim import arm, world
+from rskills.sim import arm, robots, world
+from rskills.sim.robots import RobotSpec
 
 
 @dataclass(frozen=True)
@@ -47,6 +51,26 @@ def _vector(name: str, value, size: int) -> np.ndarray:
     return array
 
 
+def _element(model: mujoco.MjModel, kind: str, name: str):
+    """The ``kind`` element (``"joint"``, ``"geom"``…) named ``name``, or ``scope/name`` in a composer model.
+
+    A composer model prefixes attached entities' names (``arm/j1``; the ball's frame joint is ``ball/``); the
+    element whose name :func:`world.flat_name` maps to ``name`` is taken if there is exactly one.
+    """
+    accessor = getattr(model, kind)
+    try:
+        return accessor(name)
+    except KeyError:
+        pass
+    count = getattr(model, {"joint": "njnt", "geom": "ngeom", "site": "nsite", "actuator": "nu"}[kind])
+    names = [accessor(i).name for i in range(count)]
+    scopes = tuple({n.partition("/")[0] for n in names if "/" in n})
+    matches = [n for n in names if "/" in n and world.flat_name(n, scopes) == name]
+    if len(matches) != 1:
+        raise KeyError(f"the model has no {kind} named {name!r} (nor one unique 'entity/{name}'); found {matches}")
+    return accessor(matches[0])
+
+
 def _vector6(name: str, value) -> np.ndarray:
     """``value`` as a (6,) float array (itself if it already is one); finiteness is left to the caller."""
     if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (6,):
@@ -76,25 +100,39 @@ class Simulator:
     Parameters
     ----------
     model : mujoco.MjModel, optional
-        A compiled world (e.g. ``env.physics.model.ptr``); by default :func:`world_xml` is compiled.
+        A compiled world: the flat-named :func:`world_xml` or a composer physics' model (``arm/j1`` names, see
+        :meth:`from_physics`); by default ``world_xml(robot)`` is compiled.
+    robot : RobotSpec, optional
+        The robot the world was built with (its limits and home pose); default :data:`robots.BIOROB`.
+
+    Notes
+    -----
+    The other simulator modules (controller, referee, collision check) look elements up by their flat names
+    (``j1``, ``ball``, ``paddle``), so give them a simulator on a flat-named model.
     """
 
-    def __init__(self, model: mujoco.MjModel | None = None):
-        self.model = model if model is not None else mujoco.MjModel.from_xml_string(world.world_xml())
+    def __init__(self, model: mujoco.MjModel | None = None, robot: RobotSpec | None = None):
+        self.robot = robots.BIOROB if robot is None else robot
+        if not isinstance(self.robot, RobotSpec):
+            raise TypeError(f"robot must be a RobotSpec, got {type(self.robot).__name__}")
+        if self.robot.dofs != 6:
+            raise ValueError(f"the simulator drives 6-joint arms; robot {self.robot.name} has {self.robot.dofs}")
+        self.model = model if model is not None else mujoco.MjModel.from_xml_string(world.world_xml(self.robot))
         self.data = mujoco.MjData(self.model)
         m = self.model
-        joint = lambda name: m.joint(name)
-        self._qadr = np.array([joint(j).qposadr[0] for j in arm.JOINT_NAMES])
-        self._vadr = np.array([joint(j).dofadr[0] for j in arm.JOINT_NAMES])
-        ball = joint("ball")
+        find = functools.partial(_element, m)
+        self._qadr = np.array([find("joint", j).qposadr[0] for j in arm.JOINT_NAMES])
+        self._vadr = np.array([find("joint", j).dofadr[0] for j in arm.JOINT_NAMES])
+        ball = find("joint", "ball")
         self._ball_q = int(ball.qposadr[0])
         self._ball_v = int(ball.dofadr[0])
-        self._act = np.array([m.actuator(a).id for a in arm.ACTUATOR_NAMES])
+        self._act = np.array([find("actuator", a).id for a in arm.ACTUATOR_NAMES])
         self._vsl, self._asl = as_slice(self._vadr), as_slice(self._act)
-        self._paddle_site = m.site("paddle_centre").id
-        self._paddle_geom = m.geom("paddle").id
-        self._ball_geom = m.geom("ball").id
-        self._arm_geoms = frozenset(m.geom(g).id for g in arm.ARM_GEOM_NAMES)
+        self._paddle_site = find("site", "paddle_centre").id
+        self._paddle_geom = find("geom", "paddle").id
+        self._ball_geom = find("geom", "ball").id
+        self._arm_geoms = frozenset(find("geom", g).id for g in arm.ARM_GEOM_NAMES)
+        self._home, self._q_min, self._q_max = np.array(self.robot.home), self.robot.lower, self.robot.upper
         self.ctrl_low = m.actuator_ctrlrange[self._act, 0].copy()
         self.ctrl_high = m.actuator_ctrlrange[self._act, 1].copy()
         self._servo = False  # actuators as torque motors (False) or as PD servos (True, see step_pd)
@@ -104,9 +142,9 @@ class Simulator:
         self._ctrl_bound_min_squared = float(np.min(self._ctrl_bound)) ** 2
 
     @classmethod
-    def from_physics(cls, physics) -> Simulator:
-        """A simulator on a dm_control physics' compiled model (``physics.model.ptr``, shared; own ``MjData``)."""
-        return cls(copy.copy(physics.model.ptr))
+    def from_physics(cls, physics, robot: RobotSpec | None = None) -> Simulator:
+        """A simulator on a copy of a dm_control physics' compiled model (``physics.model.ptr``; own ``MjData``)."""
+        return cls(copy.copy(physics.model.ptr), robot)
 
     # ------------------------------------------------------------------------------------------ state
 
@@ -130,16 +168,16 @@ class Simulator:
         ball_velocity : (3,) array, optional
             Ball velocity [m/s]; default zero. The ball starts without spin.
         q : (6,) array, optional
-            Joint positions [rad]; default :data:`arm.HOME`. Must lie within the joint limits.
+            Joint positions [rad]; default the robot's home pose. Must lie within the robot's joint limits.
         qd : (6,) array, optional
             Joint velocities [rad/s]; default zero.
         """
         position = world.BALL_PARK if ball_position is None else _vector("ball_position", ball_position, 3)
         velocity = np.zeros(3) if ball_velocity is None else _vector("ball_velocity", ball_velocity, 3)
-        q = arm.HOME if q is None else _vector("q", q, 6)
+        q = self._home if q is None else _vector("q", q, 6)
         qd = np.zeros(6) if qd is None else _vector("qd", qd, 6)
-        if np.any(q < arm.Q_MIN - 1e-9) or np.any(q > arm.Q_MAX + 1e-9):
-            raise ValueError(f"q must lie within the joint limits [{arm.Q_MIN}, {arm.Q_MAX}], got {q}")
+        if np.any(q < self._q_min - 1e-9) or np.any(q > self._q_max + 1e-9):
+            raise ValueError(f"q must lie within the joint limits [{self._q_min}, {self._q_max}], got {q}")
         m, d = self.model, self.data
         if self._servo:
             self._torque_mode()

@@ -20,7 +20,11 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from experiments import checkpoint, imitation, learning, schema, striker, tracking
+from rskills.learning.crkr import VARIANCES
+from rskills.learning.sparsification import SCHEMES
 from rskills.logs import Recorder
+from rskills.sim import robots
+from rskills.sim.robots import RobotSpec
 
 log = logging.getLogger(__name__)
 
@@ -34,14 +38,56 @@ RUNNERS: dict[str, Callable[[DictConfig, Recorder, np.random.Generator], None]] 
 RESUMABLE = frozenset({"striker"})
 """Kinds whose runner checkpoints every epoch: it takes a ``checkpoint.RunDirectory`` as a fourth argument."""
 
+SIMULATED_KINDS = frozenset({"tracking", "striker"})
+"""Kinds whose runner simulates the arm; they run on ``rskills.sim``'s default robot (``robots.BIOROB``)."""
+ONE_JOINT_KINDS = frozenset({"imitation"})
+"""Kinds that plan a single joint."""
+
 schema.register()
 
 
-def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
-    """Run ``cfg.experiment`` and write its log and resolved config to ``out_dir``; returns the log's path."""
-    kind = cfg.experiment.kind
+def check_config(cfg: DictConfig) -> RobotSpec:
+    """Start-up checks beyond the schema's types; returns the run's robot (:func:`schema.robot_spec`).
+
+    Raises
+    ------
+    ValueError
+        For an unknown experiment kind, a bad robot config (see :func:`schema.robot_spec`), a robot the kind
+        cannot use (a simulated kind needs the simulated BioRob with its own limits; an imitation a 1-joint
+        robot), or a choice its runner looks up by name that does not exist (a gate, a scheme, a variance).
+    """
+    exp, kind = cfg.experiment, cfg.experiment.kind
+    where = f"experiment {exp.name} (kind {kind})"
     if kind not in RUNNERS:
-        raise ValueError(f"experiment {cfg.experiment.name}: unknown kind {kind!r}; known: {sorted(RUNNERS)}")
+        raise ValueError(f"experiment {exp.name}: unknown kind {kind!r}; known: {sorted(RUNNERS)}")
+    robot = schema.robot_spec(cfg.robot)
+    if kind in SIMULATED_KINDS and robot != robots.BIOROB:
+        what = f"{robot.name} with limits other than the library's" if robot.name == robots.BIOROB.name else robot.name
+        raise ValueError(f"{where} simulates the BioRob arm as rskills.sim builds it; its runner does not take "
+                         f"another robot, so robot {what} is refused (use robot=biorob without overrides)")
+    if kind in ONE_JOINT_KINDS and robot.dofs != 1:
+        raise ValueError(f"{where} plans a single joint; robot {robot.name} has {robot.dofs} (use robot=one_dof)")
+    choices = {"learner.variance": ([cfg.learner.variance], VARIANCES)}
+    if kind == "tracking":
+        choices["experiment.gates"] = (exp.gates, tuple(tracking.GATES))
+    if kind == "sparsification":
+        choices["experiment.schemes"] = (exp.schemes, ("full", *SCHEMES))
+    if kind == "striker":
+        choices["learner.sparsification"] = ([cfg.learner.sparsification], ("none", *SCHEMES))
+    for key, (values, known) in choices.items():
+        unknown = [v for v in values if v not in known]
+        if unknown:
+            raise ValueError(f"{where}: unknown {key} {unknown}; known: {list(known)}")
+    return robot
+
+
+def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
+    """Run ``cfg.experiment`` and write its log and resolved config to ``out_dir``; returns the log's path.
+
+    The config is checked first (:func:`check_config`): a bad one raises before anything is written.
+    """
+    kind = cfg.experiment.kind
+    check_config(cfg)
     path = out_dir / "log.mcap"
     run_dir = checkpoint.RunDirectory(out_dir, cfg) if kind in RESUMABLE else None
     if run_dir is not None:

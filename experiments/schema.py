@@ -15,6 +15,8 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
+from rskills.sim.robots import RobotSpec, get_robot
+
 
 class RerunMode(Enum):
     off = "off"
@@ -63,11 +65,37 @@ class PrimitiveConfig:
 
 @dataclass
 class RobotConfig:
+    """A robot of the library's registry (``rskills.sim.robots.ROBOTS``), by name: its values come from the library.
+
+    ``q_min``, ``q_max`` [rad] and ``qd_max`` [rad/s] (one value per joint), when set, override the library's
+    limits for this run; ``dofs``, when set, must be the robot's. :func:`robot_spec` turns this into the
+    library's ``RobotSpec`` and checks it (``experiments.run`` does so at start-up).
+    """
+
     name: str = MISSING
-    dofs: int = MISSING
-    q_min: list[float] = MISSING
-    q_max: list[float] = MISSING
-    qd_max: list[float] = MISSING
+    dofs: int | None = None
+    q_min: list[float] | None = None
+    q_max: list[float] | None = None
+    qd_max: list[float] | None = None
+
+
+def robot_spec(robot) -> RobotSpec:
+    """The library's robot for a ``robot`` config (a :class:`RobotConfig` node), with its overrides applied.
+
+    Raises
+    ------
+    ValueError
+        For an unknown robot name, a ``dofs`` that is not the robot's, limits of the wrong length, a ``q_min``
+        not below ``q_max``, or a non-positive velocity limit; the message names the robot and the field.
+    """
+    spec = get_robot(robot.name)
+    if robot.dofs is not None and robot.dofs != spec.dofs:
+        raise ValueError(f"robot.dofs is {robot.dofs} but robot {spec.name} has {spec.dofs} joints")
+    overrides = {k: list(getattr(robot, k)) for k in ("q_min", "q_max", "qd_max") if getattr(robot, k) is not None}
+    for key, values in overrides.items():
+        if len(values) != spec.dofs:
+            raise ValueError(f"robot.{key} has {len(values)} values; robot {spec.name} has {spec.dofs} joints")
+    return spec.with_limits(**overrides)
 
 
 @dataclass

@@ -1,6 +1,7 @@
 # @package _global_
 defaults:
   - /schema/tracking@experiment
+  - override /robot: biorob
   - _self_
 experiment:
   name: fig11

@@ -3,6 +3,7 @@
 # sweep with the joblib launcher): 25 epochs of 50 exploration throws, each followed by the fixed 50-throw test set.
 defaults:
   - /schema/striker@experiment
+  - override /robot: biorob
   - _self_
 experiment:
   name: fig9

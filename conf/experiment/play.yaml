@@ -4,6 +4,7 @@
 # One learning run, short by default (`experiment.epochs=25` for the thesis's length; Fig. 9 sweeps learner.lam).
 defaults:
   - /schema/striker@experiment
+  - override /robot: biorob
   - _self_
 experiment:
   name: play

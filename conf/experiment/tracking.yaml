@@ -2,6 +2,7 @@
 # The accuracy study (`make tracking`): 0.5 s-ahead error against noise and outlier rate, with and without the gate.
 defaults:
   - /schema/tracking@experiment
+  - override /robot: biorob
   - _self_
 experiment:
   name: tracking

@@ -59,13 +59,9 @@ def test_a_bad_override_fails_before_any_work(tmp_path):
     assert not (run_dir / "log.mcap").exists()
 
 
-def test_the_biorob_config_matches_the_simulated_arm(compose_config):
-    """conf/robot/biorob.yaml states the limits the simulator's arm is built with (rskills.sim.arm)."""
-    import numpy as np
+def test_the_biorob_config_is_the_simulated_arm(compose_config):
+    """conf/robot/biorob.yaml names the library's robot; its values are the simulator's (one source of truth)."""
+    from experiments.schema import robot_spec
+    from rskills.sim.robots import BIOROB
 
-    from rskills.sim import Q_MAX, Q_MIN, VELOCITY_LIMIT
-
-    robot = compose_config("robot=biorob").robot
-    np.testing.assert_array_equal(robot.q_min, Q_MIN)
-    np.testing.assert_array_equal(robot.q_max, Q_MAX)
-    np.testing.assert_array_equal(robot.qd_max, np.broadcast_to(VELOCITY_LIMIT, (6,)))
+    assert robot_spec(compose_config("robot=biorob").robot) == BIOROB

@@ -158,7 +158,8 @@ def test_the_environment_is_built_from_the_robot_spec():
 
 
 def test_the_viewer_policy_environment_steps():
-    """What ``python -m rskills.sim.environment`` hands to dm_control's viewer constructs and steps (no display)."""
+    """The environment ``python -m rskills.sim.environment`` opens in the viewer constructs and steps (no display
+    here, so the viewer itself is not opened)."""
     env = make_env(1)
     env.reset()
     for _ in range(30):

@@ -11,10 +11,10 @@ experiment:
   epochs: 25
   train_throws: 50
   test_throws: 50
-  # Executed trials logged in the sweep: every 10th trial and the last epoch's test set, the executed trajectories
-  # at 120 Hz (every 10th control block).
+  # Executed trials logged in the sweep: every 10th trial and the last epoch's test set, their trajectories thinned
+  # to every 5th sample (the executed joints at 120 Hz during the swing, the planned swing at 200 Hz).
   record_trials: 10
   record_last_epoch: true
-  record_every: 10
+  record_every: 5
 logging:
   chunk_size: 65536  # bytes: a killed job loses at most about an epoch of its log (it resumes before it)

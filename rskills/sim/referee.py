@@ -7,10 +7,11 @@ During a trial it stores
 * the next bounce after ``t_hit``: the first contact of the ball with the table, the net or the floor that
   *begins* after ``t_hit`` (contacts with the arm are not bounces), where it was and the ball's velocity then.
 
-Success (thesis): the paddle touched the ball, and its next bounce after ``t_hit`` is on the table, on the far side
-of the net (``y`` < :data:`world.NET_Y`), with the ball moving away from the robot (``ẏ`` < 0). Cost: eq. 8,
-``saturating_cost(ball at t_hit, paddle at t_hit, a = 0.2)``. The thesis's code only checked that the bounce is
-≥ 5 cm back toward the thrower; the far-side rule here is stricter.
+Success (the thesis, Section VII, and issue #5): the paddle touched the ball, and its next bounce after ``t_hit`` is on
+the table with the ball moving away from the robot (``ẏ`` < 0), on either half. *Returned* is the stricter rule of
+a legal return: a success whose bounce is on the far half (``y`` < :data:`world.NET_Y`); both are reported. Cost:
+eq. 8, ``saturating_cost(ball at t_hit, paddle at t_hit, a = 0.2)``. The thesis's code only checked that the
+bounce is ≥ 5 cm back toward the thrower.
 """
 
 from __future__ import annotations
@@ -43,7 +44,7 @@ class TrialOutcome:
     hit : bool
         The paddle touched the ball.
     success : bool
-        Hit, and the next bounce after ``t_hit`` on the table's far side with the ball moving away (−y).
+        Hit, and the next bounce after ``t_hit`` on the table (either half) with the ball moving away (−y).
     cost : float
         Eq. 8 between the ball and the paddle at ``t_hit`` (:data:`NOT_EXECUTED_COST` if not executed).
     t_hit : float
@@ -71,6 +72,8 @@ class TrialOutcome:
         The colliding geom pairs, ``"geom1/geom2"``.
     infeasible : str or None
         Why the swing was not executed, or None.
+    returned : bool
+        A success whose bounce is on the far half of the table (a legal return).
     """
 
     executed: bool
@@ -92,6 +95,7 @@ class TrialOutcome:
     collided: bool = False
     collisions: tuple[str, ...] = ()
     infeasible: str | None = None
+    returned: bool = False
 
     def record(self) -> dict:
         """The outcome as numbers and numeric arrays, for :meth:`rskills.logs.Recorder.trial`.
@@ -99,7 +103,8 @@ class TrialOutcome:
         Non-finite scalars (NaN times, clipping of an unexecuted swing) become arrays of shape (1,), which the
         log accepts; ``bounce_surface`` becomes its :data:`BOUNCE_CODES` number.
         """
-        out = {"executed": self.executed, "hit": self.hit, "success": self.success, "cost": float(self.cost),
+        out = {"executed": self.executed, "hit": self.hit, "success": self.success, "returned": self.returned,
+               "cost": float(self.cost),
                "t_hit": float(self.t_hit), "bounce": BOUNCE_CODES[self.bounce_surface],
                "collided": self.collided}
         for name in ("t_bounce", "t_touch", "clipped_fraction"):
@@ -223,9 +228,11 @@ class Referee:
         if self.bounce is not None:
             surface, t_bounce, p, v = self.bounce
             kwargs = {"bounce_surface": surface, "t_bounce": t_bounce, "bounce_position": p, "bounce_velocity": v}
-        success = hit and self.bounce is not None and self.bounce[0] == "table_far" and self.bounce[3][1] < 0
+        on_table = self.bounce is not None and self.bounce[0] in ("table_far", "table_near")
+        success = hit and on_table and self.bounce[3][1] < 0
+        returned = success and self.bounce[0] == "table_far"
         return TrialOutcome(True, hit, bool(success), float(cost), float(t_hit), ball_position,
                             np.asarray(ball_velocity, dtype=float).copy(), paddle, t_touch=self.t_touch,
                             rms_error=np.asarray(rms_error, float), max_error=np.asarray(max_error, float),
                             clipped_fraction=float(clipped_fraction), collided=bool(self.collisions),
-                            collisions=tuple(sorted(self.collisions)), **kwargs)
+                            collisions=tuple(sorted(self.collisions)), returned=bool(returned), **kwargs)

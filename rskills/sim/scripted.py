@@ -25,10 +25,18 @@ from rskills.sim.control import FAR_AWAY
 from rskills.sim.flight import fly_ball
 from rskills.sim.simulator import Simulator
 
-NORMAL = np.array([0.0, -np.cos(0.3), np.sin(0.3)])
-"""Default paddle face normal at the hit: toward the thrower (−y), tilted 0.3 rad up."""
-PADDLE_VELOCITY = np.array([0.0, -1.0, 0.3])
-"""Default paddle-centre velocity at the hit [m/s]: toward the thrower and a little up."""
+TILT = 0.5
+"""Upward tilt [rad] of the default paddle face normal (see :data:`NORMAL`)."""
+NORMAL = np.array([0.0, -np.cos(TILT), np.sin(TILT)])
+"""Default paddle face normal at the hit: toward the thrower (−y), tilted :data:`TILT` up.
+
+With :data:`PADDLE_VELOCITY`, chosen on a grid (tilt 0.3–0.6 rad, paddle ``ẏ`` −1 to −2 m/s, ``ż`` 0.3–0.6 m/s)
+by the scripted striker's successes on 40 throws drawn with seed 12345 (not the test set): 39/40, returns landing
+at a median ``y`` = −2.08 m on the far half (−1.07 to −2.44 m). The earlier 0.3 rad tilt and −1 m/s won 24/40,
+its returns landing just past the net (median −1.52 m), so that small errors put the ball in the net.
+"""
+PADDLE_VELOCITY = np.array([0.0, -1.5, 0.3])
+"""Default paddle-centre velocity at the hit [m/s]: toward the thrower and a little up (see :data:`NORMAL`)."""
 HIT_Y = -0.35
 """Default ``y`` [m] of the ball at the hit (in front of the robot, in reach)."""
 SWING_DURATION = 0.5

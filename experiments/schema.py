@@ -233,13 +233,15 @@ class TrackingExperiment:
 
 @dataclass
 class StrikerExperiment:
-    """The table-tennis learning loop (Section VII, Fig. 9): CrKR maps the launch state to the 13-D hitting goal.
+    """The table-tennis learning loop (Section VII, Fig. 9): CrKR maps the ball's state to the 13-D hitting goal.
 
     ``demonstrations`` successful scripted strikes start CrKR; each epoch has ``train_throws`` exploration
     throws (only successful ones are added) and then the fixed test set of ``test_throws`` throws (mean policy).
     ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
     kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
-    from above; the lower bound is ``swing_duration``.
+    from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
+    after the ball's first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and
+    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see ``experiments/decision.py``.
     """
 
     name: str = MISSING
@@ -251,7 +253,12 @@ class StrikerExperiment:
     demonstrations: int = 5
     swing_duration: float = 0.5
     t_hit_max: float = 1.0
-    state_source: str = "launch"
+    state_source: str = "launch"  # "launch" (exact) or "ekf" (the tracker's estimate at decision_time)
+    decision_time: float = 0.075  # [s after the launch] for "ekf"; no swing starts before it
+    mocap_noise: float = 0.002  # [m] per axis, for "ekf"
+    mocap_outlier_rate: float = 0.03
+    mocap_dropout_rate: float = 0.0
+    tracker_gate: str = "chi2"  # "chi2", "thesis" or "none" (experiments.tracking.GATES)
     kernel: str = "thesis"
     record_last_epoch: bool = True  # record the executed trials of the last epoch's test set
     record_trials: int = 0  # also record every n-th trial (by index; 0: none)

@@ -1,6 +1,8 @@
-"""The table-tennis learning loop (Section VII, Fig. 9): CrKR from the launch state to the 13-D hitting goal.
+"""The table-tennis learning loop (Section VII, Fig. 9): CrKR from the ball's state to the 13-D hitting goal.
 
-Five successful scripted strikes (:func:`rskills.sim.striker.demonstrate`) start CrKR. Epoch 0 is the test set
+The state is the exact launch state or the ball tracker's estimate at a decision time (``state_source``,
+:mod:`experiments.decision`; a swing that would start before the decision is infeasible). Five successful
+scripted strikes (:func:`rskills.sim.striker.demonstrate`) start CrKR. Epoch 0 is the test set
 played by that initial policy; every later epoch plays ``train_throws`` exploration throws (γ drawn from CrKR,
 truncated to the output bounds; only successful trials are added) and then the fixed test set (the mean, clipped
 to the output bounds).
@@ -11,13 +13,16 @@ Topics written:
   trials (time: the trial's);
 - ``/trials`` — one record per trial (``index`` counts every trial): ``epoch``, ``test`` (0 training, 1 test),
   ``hit``, ``success``, ``cost``, ``executed``, ``infeasible`` (1 if no swing could be planned or it was refused),
-  ``t_hit``, ``state`` (6,) and ``goal`` (13,);
+  ``t_hit``, ``state`` (6,) and ``goal`` (13,), ``decision_time`` [s], ``state_true`` (6,) (the ball's true state
+  then) and ``state_error`` (6,) (``state − state_true``; zero for the launch state; NaN if the tracker had no
+  estimate, when the goal is NaN and the trial infeasible);
 - ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_cost``,
-  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``;
+  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``,
+  ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials);
 - ``/trial/...`` — the planned and executed trajectories, ball, paddle, arm and outcome (:mod:`rskills.sim.trial`)
   of every ``record_trials``-th trial (by ``index``; 0: none) and, if ``record_last_epoch``, of every test trial
-  of the last epoch; the executed trajectory keeps every ``record_every``-th control block (1: all, at 1200 Hz),
-  the planned swing every ``record_every``-th sample and its last (1: all, at 1 kHz).
+  of the last epoch; the executed trajectory keeps every ``record_every``-th control block
+  (:mod:`rskills.sim.control`), the planned swing every ``record_every``-th sample and its last (1: all).
 
 Every topic's record times increase, so that a checkpoint (:mod:`experiments.checkpoint`) can cut the log at an
 epoch's end; ``seconds_per_trial`` is the only value that differs between two runs of the same config and seed.
@@ -32,13 +37,15 @@ import numpy as np
 from omegaconf import DictConfig
 
 from experiments.checkpoint import RunDirectory
+from experiments.decision import StateSource
 from experiments.progress import progress
 from rskills.learning import SEARD, CrKR, SparseCrKR
 from rskills.learning.kernels import thesis_table_tennis_kernels
 from rskills.logs import Recorder
 from rskills.sim import Simulator, Thrower, test_set
 from rskills.sim import striker as strike
-from rskills.sim.scripted import Kinematics
+from rskills.sim.scripted import Kinematics, start_time
+from rskills.sim.striker import StrikePlan
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 
 log = logging.getLogger(__name__)
@@ -47,6 +54,8 @@ TRIAL_SPACING = 5.0
 """Record-time step [s] between trials (a trial lasts at most 3 s of simulated time)."""
 DEMO_ATTEMPTS = 10
 """At most this many throws per demonstration wanted (the scripted striker succeeds on most throws)."""
+DEMO_STREAM, TRIAL_STREAM = 0, 1
+"""Keys of the motion capture's noise streams: (DEMO_STREAM, attempt) and (TRIAL_STREAM, trial index)."""
 
 
 def kernels(kind: str):
@@ -93,21 +102,29 @@ class _Thinned:
 
 
 def _demonstrations(exp: DictConfig, sim: Simulator, thrower: Thrower, kin: Kinematics, planner,
-                    bounds: np.ndarray, rng: np.random.Generator) -> tuple[list, list, list]:
-    """(states, goals, costs) of ``exp.demonstrations`` successful scripted strikes within the output bounds."""
+                    bounds: np.ndarray, rng: np.random.Generator, source: StateSource) -> tuple[list, list, list]:
+    """(states, goals, costs) of ``exp.demonstrations`` successful scripted strikes within the output bounds,
+    each swing starting after the decision on its throw (whose state is the sample's)."""
     states, goals, costs = [], [], []
-    for _ in range(DEMO_ATTEMPTS * exp.demonstrations):
+    for attempt in range(DEMO_ATTEMPTS * exp.demonstrations):
         if len(states) == exp.demonstrations:
             break
         throw = thrower.sample(rng)
+        decision = source(sim, throw, (DEMO_STREAM, attempt))
+        if not decision.known:
+            log.info("demonstration skipped: the tracker had no estimate at %.3f s", decision.time)
+            continue
         try:
-            state, goal, outcome = strike.demonstrate(sim, throw, duration=exp.swing_duration, kinematics=kin,
-                                                      planner=planner)
+            _, goal, outcome = strike.demonstrate(sim, throw, duration=exp.swing_duration, kinematics=kin,
+                                                  planner=planner)
         except ValueError as error:  # the scripted striker cannot reach this throw in time
             log.info("demonstration skipped: %s", error)
             continue
+        if start_time(goal[12], exp.swing_duration) < decision.time:
+            log.info("demonstration skipped: its swing starts before the decision at %.3f s", decision.time)
+            continue
         if outcome.success and np.all((goal >= bounds[:, 0]) & (goal <= bounds[:, 1])):
-            states.append(state)
+            states.append(decision.state)
             goals.append(goal)
             costs.append(outcome.cost)
     if len(states) < exp.demonstrations:
@@ -123,8 +140,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
     epoch: CrKR is rebuilt by the same ``fit`` and ``add`` calls, so it is the one the interrupted run had.
     """
     exp = cfg.experiment
-    if exp.state_source != "launch":
-        raise ValueError(f"state_source {exp.state_source!r} is not implemented (only 'launch')")
+    source = StateSource(cfg, rng.bit_generator.seed_seq)
     if exp.record_trials < 0 or exp.record_every < 1:
         raise ValueError(f"experiment.record_trials must be >= 0 (0: none) and experiment.record_every >= 1, got "
                          f"{exp.record_trials} and {exp.record_every}")
@@ -136,7 +152,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
     learner = make_learner(cfg)
     resumed = checkpoint.resumed if checkpoint is not None else None
     if resumed is None:
-        states, goals, costs = _demonstrations(exp, sim, thrower, kin, planner, bounds, rng)
+        states, goals, costs = _demonstrations(exp, sim, thrower, kin, planner, bounds, rng, source)
         fitted, index, first_epoch = len(states), 0, 0
         learner.fit(np.array(states), np.array(goals), np.array(costs))
         for s, g, c in zip(states, goals, costs, strict=True):
@@ -158,35 +174,50 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
         nonlocal index
         recorded = (exp.record_trials > 0 and index % exp.record_trials == 0) \
             or (exp.record_last_epoch and testing and epoch == exp.epochs)
-        state = strike.launch_state(throw)
-        # the mean can leave the output bounds (zero-mean kernel regression); it is clipped like a sample
-        goal = np.clip(learner.predict(state), bounds[:, 0], bounds[:, 1]) if testing \
-            else learner.sample(state, rng)
-        plan = strike.plan_swing(goal, duration=exp.swing_duration, planner=planner)
+        decision = source(sim, throw, (TRIAL_STREAM, index))
+        state = decision.state
+        if decision.known:
+            # the mean can leave the output bounds (zero-mean kernel regression); it is clipped like a sample
+            goal = np.clip(learner.predict(state), bounds[:, 0], bounds[:, 1]) if testing \
+                else learner.sample(state, rng)
+            plan = strike.plan_swing(goal, duration=exp.swing_duration, planner=planner)
+            if plan.swing is not None and plan.t_start < decision.time:
+                plan = StrikePlan(plan.goal, None, plan.t_start, plan.t_hit, f"the swing would start at "
+                                  f"{plan.t_start:.4f} s, before the decision at {decision.time:.4f} s")
+        else:
+            goal = np.full(strike.OUTPUT_DIM, np.nan)
+            plan = StrikePlan(goal, None, np.nan, np.nan, f"no ball estimate at the decision ({decision.time:.4f} s)")
         t = index * TRIAL_SPACING
         outcome = strike.execute(sim, throw, plan, recorder if recorded else None, record_every=exp.record_every,
                                  index=index, time=t)
         rec.trial(t, index, epoch=epoch, test=int(testing), hit=outcome.hit, success=outcome.success,
                   cost=float(outcome.cost), executed=outcome.executed, infeasible=int(outcome.infeasible is not None),
-                  t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float))
+                  t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float),
+                  decision_time=decision.time, state_true=decision.truth, state_error=decision.error)
         index += 1
-        return state, goal, outcome, t
+        return decision, goal, outcome, t
 
     epochs = range(first_epoch, exp.epochs + 1)
     for epoch in progress(epochs, exp.name, cfg.logging.progress, len(epochs)):
         started = time.perf_counter()
-        train = []
+        train, errors = [], []
         if epoch > 0:
             for _ in range(exp.train_throws):
-                state, goal, outcome, t = trial(thrower.sample(rng), epoch, False)
+                decision, goal, outcome, t = trial(thrower.sample(rng), epoch, False)
                 train.append(outcome)
+                errors.append(decision.error)
+                state = decision.state
                 if outcome.success:
                     learner.add(state, goal, float(outcome.cost))
                     states.append(state)
                     goals.append(np.asarray(goal, dtype=float))
                     costs.append(float(outcome.cost))
                     rec.learner_sample(t, state, goal, float(outcome.cost))
-        test = [trial(throw, epoch, True)[2] for throw in tests]
+        test = []
+        for throw in tests:
+            decision, _, outcome, _ = trial(throw, epoch, True)
+            test.append(outcome)
+            errors.append(decision.error)
         elapsed = (time.perf_counter() - started) / (len(train) + len(test))
         subset = getattr(learner, "subset", None)
         values = {
@@ -203,6 +234,11 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
         }
         if not train:  # the log takes finite numbers only
             del values["train_hit_rate"], values["train_success_rate"]
+        errors = np.array(errors).reshape(-1, 6)
+        errors = errors[np.all(np.isfinite(errors), axis=1)]
+        if len(errors):
+            values["state_error_position"] = float(np.mean(np.linalg.norm(errors[:, :3], axis=1)))
+            values["state_error_velocity"] = float(np.mean(np.linalg.norm(errors[:, 3:], axis=1)))
         rec.metrics("/epoch", time=float(epoch), **values)
         log.info("%s epoch %d: test hit %.2f success %.2f, train success %s, %d samples", exp.name, epoch,
                  values["test_hit_rate"], values["test_success_rate"], values.get("train_success_rate", "-"),

@@ -19,7 +19,7 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from experiments import checkpoint, imitation, learning, schema, striker, tracking
+from experiments import checkpoint, decision, imitation, learning, schema, striker, tracking
 from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES
 from rskills.logs import Recorder
@@ -74,6 +74,9 @@ def check_config(cfg: DictConfig) -> RobotSpec:
         choices["experiment.schemes"] = (exp.schemes, ("full", *SCHEMES))
     if kind == "striker":
         choices["learner.sparsification"] = ([cfg.learner.sparsification], ("none", *SCHEMES))
+        choices["experiment.state_source"] = ([exp.state_source], tuple(decision.SOURCES))
+        choices["experiment.demo_selection"] = ([exp.demo_selection], striker.DEMO_SELECTIONS)
+        choices["experiment.kernel"] = ([exp.kernel], striker.KERNELS)
     for key, (values, known) in choices.items():
         unknown = [v for v in values if v not in known]
         if unknown:

@@ -235,7 +235,9 @@ class TrackingExperiment:
 class StrikerExperiment:
     """The table-tennis learning loop (Section VII, Fig. 9): CrKR maps the ball's state to the 13-D hitting goal.
 
-    ``demonstrations`` successful scripted strikes start CrKR; each epoch has ``train_throws`` exploration
+    ``demonstrations`` successful scripted strikes start CrKR (``demo_selection`` "spread": the first throws of a
+    farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.sim.striker.spread_order`; "random": the
+    throws as drawn); each epoch has ``train_throws`` exploration
     throws (only successful ones are added) and then the fixed test set of ``test_throws`` throws (mean policy).
     ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
     kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
@@ -251,6 +253,8 @@ class StrikerExperiment:
     train_throws: int = 50
     test_throws: int = 50
     demonstrations: int = 5
+    demo_selection: str = "spread"  # "spread" (farthest-point order over a pool of throws) or "random"
+    demo_pool: int = 200  # candidate throws drawn for "spread"
     swing_duration: float = 0.5
     t_hit_max: float = 1.0
     state_source: str = "launch"  # "launch" (exact) or "ekf" (the tracker's estimate at decision_time)

@@ -12,11 +12,12 @@ Topics written:
 - ``/learner/sample`` — every sample given to CrKR: the demonstrations (time 0), then successful training
   trials (time: the trial's);
 - ``/trials`` — one record per trial (``index`` counts every trial): ``epoch``, ``test`` (0 training, 1 test),
-  ``hit``, ``success``, ``cost``, ``executed``, ``infeasible`` (1 if no swing could be planned or it was refused),
-  ``t_hit``, ``state`` (6,) and ``goal`` (13,), ``decision_time`` [s], ``state_true`` (6,) (the ball's true state
-  then) and ``state_error`` (6,) (``state − state_true``; zero for the launch state; NaN if the tracker had no
-  estimate, when the goal is NaN and the trial infeasible);
-- ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_cost``,
+  ``hit``, ``success``, ``returned``, ``cost``, ``executed``, ``infeasible`` (1 if no swing could be planned or it
+  was refused), ``t_hit``, ``state`` (6,) and ``goal`` (13,), ``decision_time`` [s], ``state_true`` (6,) (the
+  ball's true state then) and ``state_error`` (6,) (``state − state_true``; zero for the launch state; NaN if the
+  tracker had no estimate, when the goal is NaN and the trial infeasible);
+- ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_return_rate`` (successes
+  landing on the far half, :mod:`rskills.sim.referee`), ``test_cost``,
   ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``,
   ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials);
 - ``/trial/...`` — the planned and executed trajectories, ball, paddle, arm and outcome (:mod:`rskills.sim.trial`)
@@ -58,6 +59,12 @@ DEMO_STREAM, TRIAL_STREAM = 0, 1
 """Keys of the motion capture's noise streams: (DEMO_STREAM, attempt) and (TRIAL_STREAM, trial index)."""
 
 
+KERNELS = ("thesis", "launch")
+"""The choices of ``experiment.kernel`` (:func:`kernels`)."""
+DEMO_SELECTIONS = ("spread", "random")
+"""The choices of ``experiment.demo_selection``."""
+
+
 def kernels(kind: str):
     """The CrKR kernels: "thesis" (the thesis code's 13 SE-ARD) or "launch" (one shared SE-ARD)."""
     if kind == "thesis":
@@ -68,11 +75,17 @@ def kernels(kind: str):
     raise ValueError(f"kernel must be 'thesis' or 'launch', got {kind!r}")
 
 
+def output_bounds(exp: DictConfig) -> np.ndarray:
+    """The 13-D output's bounds (:func:`rskills.sim.striker.output_bounds`); with the tracker's state, ``t_hit``
+    starts a swing after the decision."""
+    decision_time = exp.decision_time if exp.state_source == "ekf" else 0.0
+    return strike.output_bounds(exp.swing_duration, exp.t_hit_max, decision_time)
+
+
 def make_learner(cfg: DictConfig):
     """CrKR (``cfg.learner``) on the output bounds, sparsified unless ``sparsification`` is "none"."""
     exp = cfg.experiment
-    crkr = CrKR(kernels(exp.kernel), lam=cfg.learner.lam, variance=cfg.learner.variance,
-                bounds=strike.output_bounds(exp.swing_duration, exp.t_hit_max))
+    crkr = CrKR(kernels(exp.kernel), lam=cfg.learner.lam, variance=cfg.learner.variance, bounds=output_bounds(exp))
     if cfg.learner.sparsification == "none":
         return crkr
     return SparseCrKR(crkr, cfg.learner.budget, cfg.learner.sparsification)
@@ -104,12 +117,19 @@ class _Thinned:
 def _demonstrations(exp: DictConfig, sim: Simulator, thrower: Thrower, kin: Kinematics, planner,
                     bounds: np.ndarray, rng: np.random.Generator, source: StateSource) -> tuple[list, list, list]:
     """(states, goals, costs) of ``exp.demonstrations`` successful scripted strikes within the output bounds,
-    each swing starting after the decision on its throw (whose state is the sample's)."""
+    each swing starting after the decision on its throw (whose state is the sample's); the throws are tried in
+    ``exp.demo_selection``'s order."""
     states, goals, costs = [], [], []
-    for attempt in range(DEMO_ATTEMPTS * exp.demonstrations):
+    if exp.demo_selection == "spread":
+        pool = [thrower.sample(rng) for _ in range(exp.demo_pool)]
+        candidates = iter([pool[i] for i in strike.spread_order(pool)])
+    elif exp.demo_selection == "random":
+        candidates = iter(lambda: thrower.sample(rng), None)
+    else:
+        raise ValueError(f"demo_selection must be 'spread' or 'random', got {exp.demo_selection!r}")
+    for attempt, throw in zip(range(DEMO_ATTEMPTS * exp.demonstrations), candidates):
         if len(states) == exp.demonstrations:
             break
-        throw = thrower.sample(rng)
         decision = source(sim, throw, (DEMO_STREAM, attempt))
         if not decision.known:
             log.info("demonstration skipped: the tracker had no estimate at %.3f s", decision.time)
@@ -148,7 +168,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
     kin = Kinematics(sim.model)
     planner = strike.default_planner()
     thrower = Thrower()
-    bounds = strike.output_bounds(exp.swing_duration, exp.t_hit_max)
+    bounds = output_bounds(exp)
     learner = make_learner(cfg)
     resumed = checkpoint.resumed if checkpoint is not None else None
     if resumed is None:
@@ -191,7 +211,8 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
         outcome = strike.execute(sim, throw, plan, recorder if recorded else None, record_every=exp.record_every,
                                  index=index, time=t)
         rec.trial(t, index, epoch=epoch, test=int(testing), hit=outcome.hit, success=outcome.success,
-                  cost=float(outcome.cost), executed=outcome.executed, infeasible=int(outcome.infeasible is not None),
+                  returned=outcome.returned, cost=float(outcome.cost), executed=outcome.executed,
+                  infeasible=int(outcome.infeasible is not None),
                   t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float),
                   decision_time=decision.time, state_true=decision.truth, state_error=decision.error)
         index += 1
@@ -224,6 +245,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
             "epoch": epoch,
             "test_hit_rate": float(np.mean([o.hit for o in test])),
             "test_success_rate": float(np.mean([o.success for o in test])),
+            "test_return_rate": float(np.mean([o.returned for o in test])),
             "test_cost": float(np.mean([o.cost for o in test])),
             "test_infeasible_rate": float(np.mean([o.infeasible is not None for o in test])),
             "train_hit_rate": float(np.mean([o.hit for o in train])) if train else float("nan"),

@@ -7,7 +7,8 @@
   (``q_hit − BACKSWING · q̇_hit``) to the goal, QPMP within the joint and velocity limits, started at
   ``t_hit − duration``; an infeasible plan is a :class:`StrikePlan` with a reason, not an exception.
 * :func:`execute` — plan and run one trial (an infeasible plan gives a not-executed outcome).
-* :func:`demonstrations` — (state, goal, cost) of the scripted striker's hits, the CrKR's initial samples.
+* :func:`demonstrations` — (state, goal, cost) of the scripted striker's hits, the CrKR's initial samples;
+  :func:`spread_order` — which throws to demonstrate so that a few demonstrations cover the launch box.
 """
 
 from __future__ import annotations
@@ -29,20 +30,26 @@ from rskills.sim.scripted import (
     swing_limits,
 )
 from rskills.sim.simulator import Simulator
+from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 
 OUTPUT_DIM = 13
 """6 joint positions [rad], 6 joint velocities [rad/s] at the hit, and ``t_hit`` [s] since the launch."""
 T_HIT_MAX = 1.0
 """Upper bound of ``t_hit`` [s]: this simulator's throws reach the robot at 0.55–0.75 s (the thesis: 1.7 s)."""
-def output_bounds(duration: float = SWING_DURATION, t_hit_max: float = T_HIT_MAX) -> np.ndarray:
-    """Bounds (13, 2) of the output: joint limits, ``±VELOCITY_LIMIT``, ``t_hit ∈ [duration, t_hit_max]``.
+def output_bounds(duration: float = SWING_DURATION, t_hit_max: float = T_HIT_MAX, decision_time: float = 0.0
+                  ) -> np.ndarray:
+    """Bounds (13, 2) of the output: joint limits, ``±VELOCITY_LIMIT``,
+    ``t_hit ∈ [decision_time + duration, t_hit_max]``.
 
     The thesis bounds q̇ to ±3 rad/s and ``t_hit`` to [0.3, 1.7] s; here a q̇ beyond the arm's 2.617 rad/s could
-    not be planned, and a ``t_hit`` before ``duration`` would start the swing before the launch.
+    not be planned, and a ``t_hit`` before ``decision_time + duration`` would start the swing before the decision
+    [s after the launch; 0 for the launch state].
     """
-    if not duration < t_hit_max:
-        raise ValueError(f"the swing duration {duration} s must be below t_hit_max {t_hit_max} s")
-    low = np.concatenate([arm.Q_MIN, np.full(6, -arm.VELOCITY_LIMIT), [duration]])
+    earliest = decision_time + duration
+    if not (decision_time >= 0 and earliest < t_hit_max):
+        raise ValueError(f"the decision time {decision_time} s (>= 0) plus the swing duration {duration} s must be "
+                         f"below t_hit_max {t_hit_max} s")
+    low = np.concatenate([arm.Q_MIN, np.full(6, -arm.VELOCITY_LIMIT), [earliest]])
     high = np.concatenate([arm.Q_MAX, np.full(6, arm.VELOCITY_LIMIT), [t_hit_max]])
     return np.column_stack([low, high])
 
@@ -148,6 +155,40 @@ def execute(sim: Simulator, throw, plan: StrikePlan, recorder=None, **options) -
                            topic=f"{options.get('topic', '/trial')}/outcome", **outcome.record())
         return outcome
     return run_trial(sim, throw, plan.swing, plan.t_start, recorder, **options)
+
+
+def spread_order(throws, low=LAUNCH_LOW, high=LAUNCH_HIGH) -> np.ndarray:
+    """Indices of ``throws`` in farthest-point order over the launch box: the throw nearest the box's centre first,
+    then each next throw the farthest from all chosen so far.
+
+    Demonstrating the first few throws of this order spreads a handful of demonstrations over the launch
+    distribution (its corners and the centre) instead of wherever a random draw falls.
+
+    Parameters
+    ----------
+    throws : sequence of (position (3,), velocity (3,))
+        Candidate throws [m], [m/s].
+    low, high : (6,) arrays
+        The launch box; distances are measured in box-normalised coordinates (fixed coordinates ignored).
+
+    Returns
+    -------
+    (n,) int array
+        A permutation of ``range(len(throws))``.
+    """
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    states = np.array([launch_state(throw) for throw in throws]).reshape(-1, 6)
+    if len(states) == 0:
+        return np.empty(0, dtype=int)
+    varying = high > low
+    z = (states[:, varying] - (low[varying] + high[varying]) / 2) / (high[varying] - low[varying])
+    order = [int(np.argmin(np.sum(z**2, axis=1)))]
+    distance = np.full(len(z), np.inf)  # squared distance to the nearest chosen throw; -inf once chosen
+    for _ in range(len(z) - 1):
+        distance = np.minimum(distance, np.sum((z - z[order[-1]]) ** 2, axis=1))
+        distance[order[-1]] = -np.inf
+        order.append(int(np.argmax(distance)))
+    return np.array(order)
 
 
 def launch_state(throw) -> np.ndarray:

@@ -55,6 +55,8 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
         assert goal.shape == (13,)
         assert np.all((goal >= striker.OUTPUT_LOW) & (goal <= striker.OUTPUT_HIGH))
     # samples = the demonstrations + the successful training trials
+    assert all(r.outcome["success"] or not r.outcome["returned"] for r in trials)  # a return is a success
+    assert epochs[-1]["test_return_rate"] <= epochs[-1]["test_success_rate"]
     train_successes = sum(int(r.outcome["success"]) for r in trials if not r.outcome["test"])
     assert len(first.read("/learner/sample")) == 5 + train_successes == epochs[-1]["samples"]
     # play records every trial's trajectories at the full rate
@@ -143,3 +145,29 @@ def test_recording_can_be_switched_off_and_bad_recording_options_fail(tmp_path):
     for bad in ("experiment.record_every=0", "experiment.record_trials=-1"):
         with pytest.raises(ValueError, match=bad.split("=")[0]):
             run(tmp_path / "bad", "experiment=fig9", "experiment.epochs=1", bad)
+
+
+def test_spread_order_puts_the_centre_first_and_then_always_the_farthest_throw():
+    from rskills.sim import Thrower
+    from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+
+    rng = np.random.default_rng(3)
+    throws = [Thrower().sample(rng) for _ in range(60)]
+    order = striker.spread_order(throws)
+    assert sorted(order.tolist()) == list(range(60))
+    varying = LAUNCH_HIGH > LAUNCH_LOW
+    z = np.array([striker.launch_state(t) for t in throws])[:, varying]
+    z = (z - (LAUNCH_LOW + LAUNCH_HIGH)[varying] / 2) / (LAUNCH_HIGH - LAUNCH_LOW)[varying]
+    assert order[0] == np.argmin(np.sum(z**2, axis=1))
+    for k in range(1, 10):  # each next throw maximises the distance to the nearest one chosen before it
+        nearest = np.min(np.linalg.norm(z[:, None] - z[order[:k]][None], axis=2), axis=1)
+        nearest[order[:k]] = -1.0
+        assert nearest[order[k]] == pytest.approx(nearest.max())
+    spread, drawn = (np.min([np.linalg.norm(z[a] - z[b]) for a in idx for b in idx if a < b])
+                     for idx in (order[:5], np.arange(5)))
+    assert spread > drawn  # the five demonstrated throws lie farther apart than five as drawn
+
+
+def test_an_unknown_demonstration_selection_fails_at_start_up(tmp_path):
+    with pytest.raises(ValueError, match="demo_selection"):
+        run(tmp_path, *SHORT, "experiment.demo_selection=best")

@@ -48,16 +48,15 @@ def test_the_state_is_the_trackers_estimate_of_the_trials_own_ball_at_the_decisi
 
 def test_no_swing_starts_before_the_decision(ekf_run):
     duration = 0.5
-    early = 0
+    goals = 0
     for record in ekf_run.read("/trials"):
         o = record.outcome
-        starts = o["goal"][12] - duration
         if o["executed"]:
             assert o["t_hit"] - duration >= o["decision_time"] - 1e-9
-        if starts < o["decision_time"] - 1e-3:
-            early += 1
-            assert not o["executed"] and o["infeasible"]
-    assert early  # this seed's policy asks for such swings: they are recorded infeasible, not run
+        if np.isfinite(o["goal"][12]):  # CrKR's t_hit is bounded below by the decision time + the swing
+            goals += 1
+            assert o["goal"][12] - duration >= o["decision_time"] - 1e-12
+    assert goals
 
 
 def test_the_same_seed_gives_the_same_ekf_records(ekf_run, tmp_path):
@@ -78,7 +77,7 @@ def test_the_ekf_state_is_the_launch_runs_test_throw_a_decision_time_later(ekf_r
 
 
 @pytest.mark.parametrize(("override", "message"), [
-    ("experiment.state_source=camera", "state_source must be one of"),
+    ("experiment.state_source=camera", r"unknown experiment\.state_source \[.camera.\]"),
     ("experiment.decision_time=0.01", "decision_time must be in"),
     ("experiment.tracker_gate=tight", "tracker_gate must be one of"),
 ])

@@ -118,7 +118,7 @@ class TrackerConfig:
     process_noise: float = 1e-3
     max_rejections: int = 4
     # Ball–table velocity factors, measured on the simulator (the thesis's code: [0.73, 0.73, -0.92]).
-    restitution: list[float] = field(default_factory=lambda: [0.925, 0.925, -0.905])
+    restitution: list[float] = field(default_factory=lambda: [0.92, 0.92, -0.905])
     bounce_std: float = 0.1  # m/s of extra velocity noise at a bounce (spin, friction); 0 = the thesis's model
 
 

@@ -2,8 +2,9 @@
 
 ``drop_bounce_height`` drops the ball onto the table; ``paddle_restitution`` throws it along the normal onto the
 paddle while a PD controller (with gravity compensation) holds the arm; ``calibrate_damping`` bisects one pair's
-direct-form damping for a target measurement. They change only the ``Simulator``'s state, and
-``calibrate_damping`` the pair's ``solref`` in its model (restored afterwards).
+direct-form damping for a target measurement; ``table_velocity_factors`` measures what the ball tracker's bounce
+model needs (the velocity factors of a table bounce, ``tracker.restitution``). They change only the
+``Simulator``'s state, and ``calibrate_damping`` the pair's ``solref`` in its model (restored afterwards).
 """
 
 from __future__ import annotations
@@ -136,3 +137,39 @@ def calibrate_contacts(sim: Simulator, drop_target: float = 0.23, restitution_ta
                                             iterations=iterations),
             "ball_paddle": calibrate_damping(sim, "ball_paddle", paddle_restitution_mean, restitution_target,
                                              iterations=iterations)}
+
+
+def table_velocity_factors(sim: Simulator, throws, max_time: float = 1.5) -> np.ndarray:
+    """Velocity factors ``v_after / v_before`` of the first table bounce of each throw, arm parked, (n, 3).
+
+    ``v_before`` is the ball's velocity at the last step before the ball–table contact begins, ``v_after`` at the
+    first step after it ends (the contact lasts a few steps; gravity and drag over them are included, as in a
+    tracker that sees the ball before and after). Columns: x (NaN when the throw's ``ẋ`` is below 0.05 m/s, too
+    small for a ratio), y (tangential) and z (normal, negative).
+
+    Parameters
+    ----------
+    throws : sequence of (position (3,), velocity (3,))
+        Launch states [m], [m/s]; each must reach the table within ``max_time`` [s].
+    """
+    rows = []
+    for k, (position, velocity) in enumerate(throws):
+        sim.reset(position, velocity, q=arm.PARK)
+        hold = sim.gravity_torques()
+        before = after = None
+        for _ in range(round(max_time / sim.timestep)):
+            v = sim.ball_velocity()
+            sim.step(hold)
+            touching = "table" in sim.ball_contacts()
+            if before is None and touching:
+                before = v
+            elif before is not None and not touching:
+                after = sim.ball_velocity()
+                break
+        if after is None:
+            raise ValueError(f"throw {k} does not bounce on the table within {max_time} s")
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = after / before
+        ratio[0] = ratio[0] if abs(before[0]) >= 0.05 else np.nan
+        rows.append(ratio)
+    return np.array(rows)

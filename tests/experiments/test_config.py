@@ -65,3 +65,16 @@ def test_the_biorob_config_is_the_simulated_arm(compose_config):
     from rskills.sim.robots import BIOROB
 
     assert robot_spec(compose_config("robot=biorob").robot) == BIOROB
+
+
+def test_the_trackers_bounce_factors_are_the_simulators(compose_config):
+    import numpy as np
+
+    from rskills.sim import Simulator, test_set
+    from rskills.sim.calibration import table_velocity_factors
+
+    positions, velocities = test_set(20)
+    measured = np.nanmean(table_velocity_factors(Simulator(), list(zip(positions, velocities))), axis=0)
+    configured = np.array(compose_config("experiment=tracking").tracker.restitution)
+    assert np.abs(configured[:2] - measured[:2]).max() < 0.005  # spread over throws: 0.004
+    assert abs(configured[2] - measured[2]) < 0.01  # spread: 0.013

@@ -1,4 +1,8 @@
-"""Fig. 9: the test success rate per epoch of the learning loop, mean and spread over seeds, for each λ."""
+"""Fig. 9: the test success rate per epoch of the learning loop, mean and spread over seeds, for each λ.
+
+Panels: success (the thesis's rule: hit, next bounce on the table moving away), returns (successes on the far half;
+logs from before this rule was recorded leave the panel empty) and hits.
+"""
 
 from __future__ import annotations
 
@@ -19,17 +23,21 @@ def draw(readers: list[LogReader]) -> Figure:
         lam = reader.config()["learner"]["lam"]
         runs[lam].append(epochs)
         unfinished[lam] += reader.metadata().get("run_end", {}).get("status") != "complete"
-    fig, (success, hits) = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
+    fig, (success, returns, hits) = plt.subplots(1, 3, figsize=(16, 4.5), sharey=True)
+    panels = ((success, "test_success_rate"), (returns, "test_return_rate"), (hits, "test_hit_rate"))
     for lam in sorted(runs):
         length = min(len(epochs) for epochs in runs[lam])
         epoch = np.array([e["epoch"] for e in runs[lam][0][:length]])
-        for ax, key in ((success, "test_success_rate"), (hits, "test_hit_rate")):
+        for ax, key in panels:
+            if not all(key in e for epochs in runs[lam] for e in epochs[:length]):
+                continue
             rates = np.array([[e[key] for e in epochs[:length]] for epochs in runs[lam]])
             mean, spread = rates.mean(axis=0), rates.std(axis=0)
             note = f", {unfinished[lam]} unfinished: curve to epoch {epoch[-1]}" if unfinished[lam] else ""
             line, = ax.plot(epoch, mean, marker="o", ms=3, label=f"λ = {lam:g} ({len(rates)} runs{note})")
             ax.fill_between(epoch, mean - spread, mean + spread, color=line.get_color(), alpha=0.15, lw=0)
-    for ax, title in ((success, "test success rate"), (hits, "test hit rate")):
+    titles = ("test success rate (on the table, moving away)", "test return rate (on the far half)", "test hit rate")
+    for ax, title in zip((success, returns, hits), titles, strict=True):
         ax.set_title(title)
         ax.set_xlabel("epoch (50 exploration throws each; 0 = the demonstrations only)")
         ax.grid(alpha=0.3)

@@ -32,8 +32,8 @@ NORMAL = np.array([0.0, -np.cos(TILT), np.sin(TILT)])
 
 With :data:`PADDLE_VELOCITY`, chosen on a grid (tilt 0.3–0.6 rad, paddle ``ẏ`` −1 to −2 m/s, ``ż`` 0.3–0.6 m/s)
 by the scripted striker's successes on 40 throws drawn with seed 12345 (not the test set): 39/40, returns landing
-at a median ``y`` = −2.08 m on the far half (−1.07 to −2.44 m). The earlier 0.3 rad tilt and −1 m/s won 24/40,
-its returns landing just past the net (median −1.52 m), so that small errors put the ball in the net.
+at a median ``y`` = −2.08 m on the far half (−1.07 to −2.44 m). The earlier 0.3 rad tilt and −1 m/s won 29/40,
+its returns landing just past the net (median −1.49 m), so that small errors put the ball in the net.
 """
 PADDLE_VELOCITY = np.array([0.0, -1.5, 0.3])
 """Default paddle-centre velocity at the hit [m/s]: toward the thrower and a little up (see :data:`NORMAL`)."""

@@ -39,7 +39,8 @@ RESUMABLE = frozenset({"striker"})
 """Kinds whose runner checkpoints every epoch: it takes a ``checkpoint.RunDirectory`` as a fourth argument."""
 
 SIMULATED_KINDS = frozenset({"tracking", "striker"})
-"""Kinds whose runner simulates the arm; they run on ``rskills.sim``'s default robot (``robots.BIOROB``)."""
+"""Kinds whose runner simulates the arm: they build ``Simulator(robot=...)`` from the config's robot, which must
+have a simulated body and six joints (the simulator's arms, and the striker's 13-D output)."""
 ONE_JOINT_KINDS = frozenset({"imitation"})
 """Kinds that plan a single joint."""
 
@@ -53,7 +54,7 @@ def check_config(cfg: DictConfig) -> RobotSpec:
     ------
     ValueError
         For an unknown experiment kind, a bad robot config (see :func:`schema.robot_spec`), a robot the kind
-        cannot use (a simulated kind needs the simulated BioRob with its own limits; an imitation a 1-joint
+        cannot use (a simulated kind needs a robot with a simulated body and six joints; an imitation a 1-joint
         robot), or a choice its runner looks up by name that does not exist (a gate, a scheme, a variance).
     """
     exp, kind = cfg.experiment, cfg.experiment.kind
@@ -61,10 +62,14 @@ def check_config(cfg: DictConfig) -> RobotSpec:
     if kind not in RUNNERS:
         raise ValueError(f"experiment {exp.name}: unknown kind {kind!r}; known: {sorted(RUNNERS)}")
     robot = schema.robot_spec(cfg.robot)
-    if kind in SIMULATED_KINDS and robot != robots.BIOROB:
-        what = f"{robot.name} with limits other than the library's" if robot.name == robots.BIOROB.name else robot.name
-        raise ValueError(f"{where} simulates the BioRob arm as rskills.sim builds it; its runner does not take "
-                         f"another robot, so robot {what} is refused (use robot=biorob without overrides)")
+    if kind in SIMULATED_KINDS:
+        simulated = sorted(name for name, spec in robots.ROBOTS.items() if spec.simulated)
+        if not robot.simulated:
+            raise ValueError(f"{where} simulates the arm, but robot {robot.name} has no simulated body; use one of "
+                             f"{simulated}")
+        if robot.dofs != 6:
+            raise ValueError(f"{where} needs a 6-joint arm (the simulator's arms; the striker's 13-D output), but "
+                             f"robot {robot.name} has {robot.dofs}; use one of {simulated}")
     if kind in ONE_JOINT_KINDS and robot.dofs != 1:
         raise ValueError(f"{where} plans a single joint; robot {robot.name} has {robot.dofs} (use robot=one_dof)")
     choices = {"learner.variance": ([cfg.learner.variance], VARIANCES)}

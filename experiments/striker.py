@@ -37,6 +37,7 @@ import time
 import numpy as np
 from omegaconf import DictConfig
 
+from experiments import schema
 from experiments.checkpoint import RunDirectory
 from experiments.decision import StateSource
 from experiments.progress import progress
@@ -45,6 +46,7 @@ from rskills.learning.kernels import thesis_table_tennis_kernels
 from rskills.logs import Recorder
 from rskills.sim import Simulator, Thrower, test_set
 from rskills.sim import striker as strike
+from rskills.sim.robots import RobotSpec
 from rskills.sim.scripted import Kinematics, start_time
 from rskills.sim.striker import StrikePlan
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
@@ -75,17 +77,18 @@ def kernels(kind: str):
     raise ValueError(f"kernel must be 'thesis' or 'launch', got {kind!r}")
 
 
-def output_bounds(exp: DictConfig) -> np.ndarray:
-    """The 13-D output's bounds (:func:`rskills.sim.striker.output_bounds`); with the tracker's state, ``t_hit``
-    starts a swing after the decision."""
+def output_bounds(exp: DictConfig, robot: RobotSpec) -> np.ndarray:
+    """The 13-D output's bounds for ``robot`` (:func:`rskills.sim.striker.output_bounds`); with the tracker's state,
+    ``t_hit`` starts a swing after the decision."""
     decision_time = exp.decision_time if exp.state_source == "ekf" else 0.0
-    return strike.output_bounds(exp.swing_duration, exp.t_hit_max, decision_time)
+    return strike.output_bounds(exp.swing_duration, exp.t_hit_max, decision_time, robot)
 
 
-def make_learner(cfg: DictConfig):
-    """CrKR (``cfg.learner``) on the output bounds, sparsified unless ``sparsification`` is "none"."""
+def make_learner(cfg: DictConfig, robot: RobotSpec):
+    """CrKR (``cfg.learner``) on ``robot``'s output bounds, sparsified unless ``sparsification`` is "none"."""
     exp = cfg.experiment
-    crkr = CrKR(kernels(exp.kernel), lam=cfg.learner.lam, variance=cfg.learner.variance, bounds=output_bounds(exp))
+    crkr = CrKR(kernels(exp.kernel), lam=cfg.learner.lam, variance=cfg.learner.variance,
+                bounds=output_bounds(exp, robot))
     if cfg.learner.sparsification == "none":
         return crkr
     return SparseCrKR(crkr, cfg.learner.budget, cfg.learner.sparsification)
@@ -164,12 +167,13 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
     if exp.record_trials < 0 or exp.record_every < 1:
         raise ValueError(f"experiment.record_trials must be >= 0 (0: none) and experiment.record_every >= 1, got "
                          f"{exp.record_trials} and {exp.record_every}")
-    sim = Simulator()
-    kin = Kinematics(sim.model)
+    robot = schema.robot_spec(cfg.robot)  # the spec experiments.run.check_config accepted
+    sim = Simulator(robot=robot)
+    kin = Kinematics(sim.model, robot)
     planner = strike.default_planner()
     thrower = Thrower()
-    bounds = output_bounds(exp)
-    learner = make_learner(cfg)
+    bounds = output_bounds(exp, robot)
+    learner = make_learner(cfg, robot)
     resumed = checkpoint.resumed if checkpoint is not None else None
     if resumed is None:
         states, goals, costs = _demonstrations(exp, sim, thrower, kin, planner, bounds, rng, source)
@@ -200,7 +204,7 @@ def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator, checkpoint: Ru
             # the mean can leave the output bounds (zero-mean kernel regression); it is clipped like a sample
             goal = np.clip(learner.predict(state), bounds[:, 0], bounds[:, 1]) if testing \
                 else learner.sample(state, rng)
-            plan = strike.plan_swing(goal, duration=exp.swing_duration, planner=planner)
+            plan = strike.plan_swing(goal, duration=exp.swing_duration, planner=planner, robot=robot)
             if plan.swing is not None and plan.t_start < decision.time:
                 plan = StrikePlan(plan.goal, None, plan.t_start, plan.t_hit, f"the swing would start at "
                                   f"{plan.t_start:.4f} s, before the decision at {decision.time:.4f} s")

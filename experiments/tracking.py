@@ -21,6 +21,7 @@ from functools import partial
 import numpy as np
 from omegaconf import DictConfig
 
+from experiments import schema
 from experiments.progress import progress
 from rskills.logs import LogReader, Recorder
 from rskills.perception import GATE_CHI2, GATE_THESIS, BallEKF, MotionCapture, Table
@@ -135,7 +136,7 @@ def track_log(reader: LogReader, tracker: DictConfig, gate: str = "chi2", noise:
 def run(cfg: DictConfig, rec: Recorder, rng: np.random.Generator) -> None:
     """Fly the throws once, then track them under every (noise, outlier rate, gate) configuration."""
     exp = cfg.experiment
-    sim = Simulator()
+    sim = Simulator(robot=schema.robot_spec(cfg.robot))  # the ball flies with this robot parked (robot.park)
     positions, velocities = _throws(exp, rng)
     flights = [fly(sim, p, v, exp.duration) for p, v in zip(positions, velocities)]
     steps = int(round(exp.horizon * cfg.tracker.rate_hz))

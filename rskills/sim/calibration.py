@@ -36,7 +36,7 @@ def drop_bounce_height(sim: Simulator, drop_height: float = 0.30, xy=DROP_POINT_
     Heights are of the ball's lowest point above the table top (so ``drop_height`` is the ITTF 30 cm).
     """
     start = np.array([xy[0], xy[1], world.TABLE_HEIGHT + world.BALL_RADIUS + drop_height])
-    sim.reset(start, np.zeros(3), q=arm.PARK)
+    sim.reset(start, np.zeros(3), q=sim.robot.park)
     hold = sim.gravity_torques()
     rising = False
     for _ in range(int(2.0 / sim.timestep)):
@@ -154,7 +154,7 @@ def table_velocity_factors(sim: Simulator, throws, max_time: float = 1.5) -> np.
     """
     rows = []
     for k, (position, velocity) in enumerate(throws):
-        sim.reset(position, velocity, q=arm.PARK)
+        sim.reset(position, velocity, q=sim.robot.park)
         hold = sim.gravity_torques()
         before = after = None
         for _ in range(round(max_time / sim.timestep)):

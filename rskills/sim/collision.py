@@ -18,8 +18,8 @@ import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim import arm
 from rskills.sim.control import FAR_AWAY, reference_at
+from rskills.sim.robots import BIOROB, RobotSpec
 
 INTERVAL = 0.005
 """Default sampling interval of the check [s]."""
@@ -59,19 +59,22 @@ class CollisionChecker:
         The world (e.g. ``Simulator.model``); not modified.
     margin : float
         Extra distance [m] at which an arm geom already counts as colliding (0: penetration only).
+    robot : RobotSpec
+        The robot the world was built with (its joint and geom names); default the BioRob.
     """
 
-    def __init__(self, model: mujoco.MjModel, margin: float = 0.0):
+    def __init__(self, model: mujoco.MjModel, margin: float = 0.0, robot: RobotSpec = BIOROB):
         if not np.isfinite(margin) or margin < 0:
             raise ValueError(f"margin must be finite and non-negative, got {margin}")
-        arm_ids = np.array([model.geom(g).id for g in arm.ARM_GEOM_NAMES])
+        names = robot.names
+        arm_ids = np.array([model.geom(g).id for g in names.geoms])
         if margin > 0:
             model = copy.copy(model)
             model.geom_margin[arm_ids] = margin
         self.model = model
         self.margin = float(margin)
         self._data = mujoco.MjData(model)
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in arm.JOINT_NAMES])
+        self._qadr = np.array([model.joint(j).qposadr[0] for j in names.joints])
         ball = int(model.joint("ball").qposadr[0])
         self._data.qpos[ball:ball + 3] = FAR_AWAY
         self._data.qpos[ball + 3] = 1.0

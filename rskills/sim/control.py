@@ -3,7 +3,7 @@
 The thesis's tracking controller (eq. 19, :func:`rskills.primitives.track`) commands an acceleration
 ``g̈ + α(β(g − y) + ġ − ẏ)``. On the simulated arm the same idea becomes joint torques:
 
-``τ = ID(g, ġ, g̈) + K_p (g − q) + K_d (ġ − q̇)``, clipped to ±:data:`arm.EFFORT_LIMIT`,
+``τ = ID(g, ġ, g̈) + K_p (g − q) + K_d (ġ − q̇)``, clipped to the robot's effort limits,
 
 with ``ID`` MuJoCo's inverse dynamics (``mj_inverse`` on a scratch ``MjData``: mass matrix with armature,
 Coriolis, gravity, joint damping) evaluated along the reference, so that the PD term only corrects errors.
@@ -16,7 +16,8 @@ only Python per block is two small array writes and one ``mj_step`` call. Invers
 
 Refusal. :func:`check_swing` refuses (:class:`SwingRefused`, a ``ValueError`` with ``reason``) a trajectory that
 is not 6-DOF, is not finite, leaves the joint limits by more than ``position_tolerance`` (1e-6 rad: QPMP enforces
-its limits to 1e-7) or exceeds :data:`arm.VELOCITY_LIMIT` by more than ``velocity_tolerance`` (1e-3 rad/s, 0.04 %).
+its limits to 1e-7) or exceeds the robot's velocity limits by more than ``velocity_tolerance`` (1e-3 rad/s).
+The limits are the simulator's robot's (``sim.robot``, a :class:`~rskills.sim.robots.RobotSpec`).
 Torques are not refused: they are clipped by MuJoCo (``forcerange``) and the clipping is reported.
 """
 
@@ -29,7 +30,8 @@ import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim import arm, world
+from rskills.sim import world
+from rskills.sim.robots import BIOROB, RobotSpec
 from rskills.sim.simulator import Simulator, as_slice
 
 KP = np.array([300.0, 400.0, 150.0, 15.0, 25.0, 10.0])
@@ -43,7 +45,7 @@ FEEDFORWARD_STRIDE = 4
 POSITION_TOLERANCE = 1e-6
 """[rad] beyond the joint limits still accepted (QPMP meets its limits to 1e-7)."""
 VELOCITY_TOLERANCE = 1e-3
-"""[rad/s] beyond :data:`arm.VELOCITY_LIMIT` still accepted."""
+"""[rad/s] beyond the velocity limits still accepted."""
 _STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
 """``mj_getState`` signature of the state the controller logs: qpos then qvel."""
 FAR_AWAY = np.array([50.0, 50.0, 50.0])
@@ -58,7 +60,7 @@ class SwingRefused(ValueError):
         super().__init__(reason)
 
 
-def check_swing(swing: Trajectory, *, position_tolerance: float = POSITION_TOLERANCE,
+def check_swing(swing: Trajectory, *, robot: RobotSpec = BIOROB, position_tolerance: float = POSITION_TOLERANCE,
                 velocity_tolerance: float = VELOCITY_TOLERANCE) -> None:
     """Refuse a swing that is not 6-DOF, not finite, outside the joint limits or over the velocity limit.
 
@@ -66,10 +68,12 @@ def check_swing(swing: Trajectory, *, position_tolerance: float = POSITION_TOLER
     ----------
     swing : Trajectory
         Planned joint trajectory, q (T, 6) [rad], qd (T, 6) [rad/s], qdd (T, 6) [rad/s²], t (T,) [s].
+    robot : RobotSpec
+        Whose joint limits ``q_min``, ``q_max`` and velocity limits ``qd_max`` apply (default the BioRob).
     position_tolerance : float
-        [rad] beyond :data:`arm.Q_MIN` / :data:`arm.Q_MAX` still accepted.
+        [rad] beyond the joint limits still accepted.
     velocity_tolerance : float
-        [rad/s] beyond :data:`arm.VELOCITY_LIMIT` still accepted.
+        [rad/s] beyond the velocity limits still accepted.
 
     Raises
     ------
@@ -92,15 +96,16 @@ def check_swing(swing: Trajectory, *, position_tolerance: float = POSITION_TOLER
             k, j = np.argwhere(bad)[0]
             raise SwingRefused(f"swing {name} is not finite at sample {k} (t = {t[k]:.4f} s), joint j{j + 1}")
     q, qd = arrays["q"], arrays["qd"]
-    over = (q > arm.Q_MAX + position_tolerance) | (q < arm.Q_MIN - position_tolerance)
+    q_min, q_max, qd_max = robot.lower, robot.upper, robot.velocity_limit
+    over = (q > q_max + position_tolerance) | (q < q_min - position_tolerance)
     if over.any():
         k, j = np.argwhere(over)[0]
-        raise SwingRefused(f"swing leaves the joint limits at sample {k} (t = {t[k]:.4f} s): j{j + 1} = "
-                           f"{q[k, j]:.4f} rad outside [{arm.Q_MIN[j]}, {arm.Q_MAX[j]}]")
-    fast = np.abs(qd) > arm.VELOCITY_LIMIT + velocity_tolerance
+        raise SwingRefused(f"swing leaves the joint limits of robot {robot.name} at sample {k} (t = {t[k]:.4f} s): "
+                           f"j{j + 1} = {q[k, j]:.4f} rad outside [{q_min[j]}, {q_max[j]}]")
+    fast = np.abs(qd) > qd_max + velocity_tolerance
     if fast.any():
         k, j = np.argwhere(fast)[0]
-        raise SwingRefused(f"swing exceeds the velocity limit {arm.VELOCITY_LIMIT} rad/s at sample {k} "
+        raise SwingRefused(f"swing exceeds the velocity limit {qd_max[j]} rad/s of robot {robot.name} at sample {k} "
                            f"(t = {t[k]:.4f} s): j{j + 1} = {qd[k, j]:.4f} rad/s")
 
 
@@ -128,7 +133,8 @@ def reference_at(swing: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return out[0], out[1], out[2]
 
 
-def follow_through(q_end, qd_end, s: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = BIOROB
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Smooth braking after a swing: velocity decays as ``q̇_f exp(−s/τ)``, position clipped to the limits.
 
     Parameters
@@ -139,6 +145,8 @@ def follow_through(q_end, qd_end, s: np.ndarray, tau: float) -> tuple[np.ndarray
         Time since the swing's end [s], ≥ 0.
     tau : float
         Braking time constant [s]; the arm stops ``q̇_f τ`` further on.
+    robot : RobotSpec
+        Whose joint limits clip the position (default the BioRob).
 
     Returns
     -------
@@ -148,8 +156,9 @@ def follow_through(q_end, qd_end, s: np.ndarray, tau: float) -> tuple[np.ndarray
     q = q_end + qd_end * tau * (1.0 - decay)
     qd = qd_end * decay
     qdd = -qd_end / tau * decay
-    inside = (q >= arm.Q_MIN) & (q <= arm.Q_MAX)
-    q = np.clip(q, arm.Q_MIN, arm.Q_MAX)
+    q_min, q_max = robot.lower, robot.upper
+    inside = (q >= q_min) & (q <= q_max)
+    q = np.clip(q, q_min, q_max)
     return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
 
 
@@ -261,10 +270,11 @@ class ArmController:
         self.sim = sim
         self.substeps = substeps
         self.feedforward_stride = feedforward_stride
-        m = sim.model
-        self._qadr = np.array([m.joint(j).qposadr[0] for j in arm.JOINT_NAMES])
-        self._vadr = np.array([m.joint(j).dofadr[0] for j in arm.JOINT_NAMES])
-        self._act = np.array([m.actuator(a).id for a in arm.ACTUATOR_NAMES])
+        m, names = sim.model, sim.robot.names
+        self._qadr = np.array([m.joint(j).qposadr[0] for j in names.joints])
+        self._vadr = np.array([m.joint(j).dofadr[0] for j in names.joints])
+        self._act = np.array([m.actuator(a).id for a in names.actuators])
+        self._effort = sim.robot.effort
         ball = m.joint("ball")
         self._ball_q, self._ball_v = int(ball.qposadr[0]), int(ball.dofadr[0])
         self._paddle_site = sim.model.site("paddle_centre").id
@@ -406,7 +416,8 @@ class ArmController:
         q, qd, qdd = reference_at(swing, s)
         after = s > swing.duration
         if after.any():
-            fq, fqd, fqdd = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration, 0.1)
+            fq, fqd, fqdd = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration, 0.1,
+                                           self.sim.robot)
             q[after], qd[after], qdd[after] = fq, fqd, fqdd
         return q, qd, self.feedforward(q, qd, qdd)
 
@@ -414,9 +425,10 @@ class ArmController:
         """Check and execute ``swing`` from the simulator's current time; return the execution and its error.
 
         The swing's sample ``swing.t[0]`` is played at the current simulated time; execution ends at the swing's
-        end (rounded to a physics step). Raises :class:`SwingRefused` (see :func:`check_swing`).
+        end (rounded to a physics step). Raises :class:`SwingRefused` (see :func:`check_swing`; the limits are
+        ``sim.robot``'s).
         """
-        check_swing(swing, **tolerances)
+        check_swing(swing, robot=self.sim.robot, **tolerances)
         h = self.sim.timestep
         start = round(self.sim.time / h)
         stop = start + round(swing.duration / h)
@@ -433,7 +445,7 @@ class ArmController:
         s, q, qd = s[inside], log.q[inside], log.qd[inside]
         ref = reference_at(swing, s)[0]
         err = np.abs(q - ref)
-        clipped = np.abs(log.torque[inside]) > arm.EFFORT_LIMIT
+        clipped = np.abs(log.torque[inside]) > self._effort
         n = max(len(s), 1)
         error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if len(s) else np.zeros(6),
                               err.max(axis=0) if len(s) else np.zeros(6),

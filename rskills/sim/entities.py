@@ -1,7 +1,7 @@
 """The world as dm_control composer entities: :class:`TableTennisArena`, :class:`Arm`, :class:`Ball`.
 
 :func:`build_world` attaches the arm at the arena's ``arm_mount`` site and the ball as a free entity, and adds the
-ball's contact ``<pair>``s (:data:`rskills.sim.world.BALL_PAIRS`) to the arena. The composer task
+ball's contact ``<pair>``s (:func:`rskills.sim.world.ball_pairs` of the arm's geoms) to the arena. The composer task
 (:mod:`rskills.sim.environment`) and the fast path (:func:`rskills.sim.world.world_xml`, via :func:`flat_xml`)
 are both built from it, so they compile the same model. Attached entities' names carry their model's prefix
 (``arm/j1``, ``arm/paddle``, ``ball/ball``; the ball's attachment frame and its free joint are ``ball/``);
@@ -43,9 +43,9 @@ class Arm(composer.Entity):
     ----------
     robot : RobotSpec
     joints, actuators : tuple of mjcf elements
-        Joints ``j1``…``j6`` and their torque motors ``a1``…``a6``.
+        The robot's joints and their torque motors (``robot.names``: ``j1``…``j6``, ``a1``…``a6`` on the BioRob).
     geoms : dict of str → mjcf element
-        The geoms the ball can touch (:data:`rskills.sim.arm.ARM_GEOM_NAMES`), by name.
+        The geoms the ball can touch (``robot.names.geoms``), by name.
     paddle_centre : mjcf element
         The tool-frame site at the paddle's centre.
     """
@@ -53,9 +53,10 @@ class Arm(composer.Entity):
     def _build(self, robot: RobotSpec) -> None:
         self.robot = robot
         self._mjcf_root = mjcf.from_xml_string(arm.arm_xml(robot))
-        self.joints = tuple(self._mjcf_root.find("joint", j) for j in arm.JOINT_NAMES)
-        self.actuators = tuple(self._mjcf_root.find("actuator", a) for a in arm.ACTUATOR_NAMES)
-        self.geoms = {g: self._mjcf_root.find("geom", g) for g in arm.ARM_GEOM_NAMES}
+        names = robot.names
+        self.joints = tuple(self._mjcf_root.find("joint", j) for j in names.joints)
+        self.actuators = tuple(self._mjcf_root.find("actuator", a) for a in names.actuators)
+        self.geoms = {g: self._mjcf_root.find("geom", g) for g in names.geoms}
         self.paddle_centre = self._mjcf_root.find("site", "paddle_centre")
 
     @property
@@ -110,7 +111,7 @@ def build_world(robot: RobotSpec) -> World:
     frame = arena.add_free_entity(ball)
     frame.pos = world.BALL_PARK
     geoms = {**arena.geoms, **arm_entity.geoms}
-    for name, (other, parameters) in world.BALL_PAIRS.items():
+    for name, (other, parameters) in world.ball_pairs(robot.names.geoms).items():
         arena.mjcf_model.contact.add("pair", name=name, geom1=ball.geom, geom2=geoms[other],
                                      **world.pair_attributes(parameters))
     return World(arena, arm_entity, ball)

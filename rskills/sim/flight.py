@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from rskills.sim import arm, world
+from rskills.sim import world
 from rskills.sim.simulator import Simulator
 
 
-def fly_ball(sim: Simulator, position, velocity, duration: float, q=arm.PARK
+def fly_ball(sim: Simulator, position, velocity, duration: float, q=None
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Launch the ball and sample it every 1/120 s, bounces included, with the arm parked out of the way.
 
@@ -26,8 +26,8 @@ def fly_ball(sim: Simulator, position, velocity, duration: float, q=arm.PARK
         Launch velocity [m/s].
     duration : float
         Flight time [s] to cover; samples at ``k / 120`` s for ``k = 0 … floor(duration · 120)``.
-    q : (6,) array
-        Arm pose [rad]; default :data:`arm.PARK`.
+    q : (6,) array, optional
+        Arm pose [rad]; default the simulator's robot's park pose (``sim.robot.park``).
 
     Returns
     -------
@@ -43,7 +43,7 @@ def fly_ball(sim: Simulator, position, velocity, duration: float, q=arm.PARK
     steps = world.STEPS_PER_FRAME
     if abs(steps * sim.timestep * world.CAMERA_RATE - 1.0) > 1e-9:
         raise ValueError(f"the timestep {sim.timestep} s does not divide 1/{world.CAMERA_RATE:g} s")
-    sim.reset(position, velocity, q=q)
+    sim.reset(position, velocity, q=sim.robot.park if q is None else q)
     hold = sim.gravity_torques()
     count = int(np.floor(duration * world.CAMERA_RATE + 1e-9)) + 1
     positions = np.empty((count, 3))

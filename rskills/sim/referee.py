@@ -22,8 +22,9 @@ import mujoco
 import numpy as np
 
 from rskills.learning import saturating_cost
-from rskills.sim import arm, world
+from rskills.sim import world
 from rskills.sim.control import FAR_AWAY
+from rskills.sim.robots import BIOROB, RobotSpec
 
 COST_WIDTH = 0.2
 """``a`` of eq. 8 [m] (thesis code)."""
@@ -130,27 +131,31 @@ class Referee:
     ----------
     model : mujoco.MjModel
         The world; a scratch ``MjData`` of it is used for the paddle's forward kinematics.
+    robot : RobotSpec
+        The robot the world was built with (its joint, body and geom names); default the BioRob.
     """
 
-    def __init__(self, model: mujoco.MjModel):
+    def __init__(self, model: mujoco.MjModel, robot: RobotSpec = BIOROB):
         self.model = model
         self._data = mujoco.MjData(model)
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in arm.JOINT_NAMES])
+        names = robot.names
+        self._qadr = np.array([model.joint(j).qposadr[0] for j in names.joints])
         ball = int(model.joint("ball").qposadr[0])
         self._ball_q, self._ball_v = ball, int(model.joint("ball").dofadr[0])
         self._data.qpos[ball:ball + 3] = FAR_AWAY
         self._data.qpos[ball + 3] = 1.0
         self._site = model.site("paddle_centre").id
-        self._chain = [model.body(b).id for b in ("base", *arm.ARM_BODY_NAMES)]
+        self._chain = [model.body(b).id for b in names.bodies]
         self._ball = model.geom("ball").id
         self._paddle = model.geom("paddle").id
         self._surfaces = {model.geom(g).id: g for g in ("table", "net", "floor")}
         self._arm = np.zeros(model.ngeom, dtype=bool)
-        self._arm[[model.geom(g).id for g in arm.ARM_GEOM_NAMES]] = True
+        self._arm[[model.geom(g).id for g in names.geoms]] = True
         self.start(np.inf)
 
     def arm_points(self, qs) -> np.ndarray:
-        """The arm as polylines for viewers: base, six link origins, paddle centre; (K, 8, 3) [m] for qs (K, 6)."""
+        """The arm as polylines for viewers: the chain's body origins, then the paddle centre; (K, B + 1, 3) [m] for
+        qs (K, 6) (B = len(robot.names.bodies): 7 for the BioRob, base and six links)."""
         qs = np.asarray(qs, dtype=float)
         points = np.empty((len(qs), len(self._chain) + 1, 3))
         data, qadr = self._data, self._qadr

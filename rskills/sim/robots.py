@@ -16,8 +16,33 @@ import numpy as np
 
 from rskills.sim import arm
 
-MODELS = ("biorob",)
-"""MJCF arms the simulator can build (:class:`rskills.sim.entities.Arm`)."""
+
+@dataclass(frozen=True)
+class ArmNames:
+    """The names of an MJCF arm's elements that the simulator looks up (flat names, without ``arm/``).
+
+    Attributes
+    ----------
+    joints, actuators : tuple of str, (dofs,)
+        Hinge joints base to tool, and the torque motor of each (same order).
+    bodies : tuple of str
+        The kinematic chain from the base to the last link (for the arm's polyline in the viewer).
+    geoms : tuple of str
+        The arm geoms that collide (each gets a ball ``<pair>``); must include ``"paddle"``.
+    """
+
+    joints: tuple[str, ...]
+    actuators: tuple[str, ...]
+    bodies: tuple[str, ...]
+    geoms: tuple[str, ...]
+
+
+MODEL_NAMES: dict[str, ArmNames] = {
+    "biorob": ArmNames(arm.JOINT_NAMES, arm.ACTUATOR_NAMES, ("base", *arm.ARM_BODY_NAMES), arm.ARM_GEOM_NAMES),
+}
+"""Element names of each MJCF arm the simulator can build (:class:`rskills.sim.entities.Arm`)."""
+MODELS = tuple(MODEL_NAMES)
+"""MJCF arms the simulator can build."""
 
 
 def _floats(name: str, values, robot: str) -> tuple[float, ...]:
@@ -52,6 +77,8 @@ class RobotSpec:
     model : str or None
         Which MJCF arm simulates the robot (one of :data:`MODELS`); None for a robot that is only a set of
         joint limits (the single joint of the imitation experiments).
+    park : tuple of float, (dofs,), or None
+        A pose [rad] out of the balls' way, for ball-only flights; None: the home pose.
     """
 
     name: str
@@ -61,12 +88,15 @@ class RobotSpec:
     effort_limit: tuple[float, ...] | None
     home: tuple[float, ...]
     model: str | None = None
+    park: tuple[float, ...] | None = None
 
     def __post_init__(self) -> None:
         name = self.name
         if not isinstance(name, str) or not name:
             raise ValueError(f"a robot's name must be a non-empty string, got {name!r}")
-        fields = {f: _floats(f, getattr(self, f), name) for f in ("q_min", "q_max", "qd_max", "home")}
+        if self.park is None:
+            object.__setattr__(self, "park", self.home)
+        fields = {f: _floats(f, getattr(self, f), name) for f in ("q_min", "q_max", "qd_max", "home", "park")}
         if self.effort_limit is not None:
             fields["effort_limit"] = _floats("effort_limit", self.effort_limit, name)
         lengths = {field: len(values) for field, values in fields.items()}
@@ -84,9 +114,11 @@ class RobotSpec:
             values = getattr(self, field)
             if values is not None and min(values) <= 0:
                 raise ValueError(f"robot {name}: {field} must be positive, got {list(values)}")
-        home = np.array(self.home)
-        if np.any(home < q_min) or np.any(home > q_max):
-            raise ValueError(f"robot {name}: home {list(self.home)} is outside the joint limits")
+        for field in ("home", "park"):
+            pose = np.array(getattr(self, field))
+            if np.any(pose < q_min) or np.any(pose > q_max):
+                raise ValueError(f"robot {name}: {field} {pose.tolist()} is outside the joint limits "
+                                 f"[{list(self.q_min)}, {list(self.q_max)}]")
         if self.model is not None and self.model not in MODELS:
             raise ValueError(f"robot {name}: unknown MJCF model {self.model!r}; known: {list(MODELS)}")
         if self.model is not None and self.effort_limit is None:
@@ -101,6 +133,31 @@ class RobotSpec:
     def simulated(self) -> bool:
         """Whether the simulator can build this robot (it has an MJCF model)."""
         return self.model is not None
+
+    @property
+    def names(self) -> ArmNames:
+        """The MJCF arm's element names (:data:`MODEL_NAMES`).
+
+        Raises
+        ------
+        ValueError
+            If the robot has no simulated body.
+        """
+        if self.model is None:
+            raise ValueError(f"robot {self.name} has no simulated body (model is None), hence no joint names")
+        return MODEL_NAMES[self.model]
+
+    @property
+    def velocity_limit(self) -> np.ndarray:
+        """``qd_max`` as an array [rad/s], (dofs,)."""
+        return np.array(self.qd_max)
+
+    @property
+    def effort(self) -> np.ndarray:
+        """``effort_limit`` as an array [N·m], (dofs,) (a robot without a simulated body has none: ValueError)."""
+        if self.effort_limit is None:
+            raise ValueError(f"robot {self.name} has no effort limits")
+        return np.array(self.effort_limit)
 
     @property
     def lower(self) -> np.ndarray:
@@ -120,7 +177,7 @@ class RobotSpec:
 
 
 BIOROB = RobotSpec(name="biorob", q_min=arm.Q_MIN, q_max=arm.Q_MAX, qd_max=(arm.VELOCITY_LIMIT,) * 6,
-                   effort_limit=arm.EFFORT_LIMIT, home=arm.HOME, model="biorob")
+                   effort_limit=arm.EFFORT_LIMIT, home=arm.HOME, model="biorob", park=arm.PARK)
 """The BioRob X6 of the thesis (values from :mod:`rskills.sim.arm`)."""
 
 ONE_DOF = RobotSpec(name="one_dof", q_min=(-2.0,), q_max=(2.0,), qd_max=(50.0,), effort_limit=None, home=(0.0,))

@@ -6,9 +6,12 @@ it uses the simulator's exact ball flight.
 * :func:`aim` — joint positions placing the paddle centre at a point with its face normal along a direction
   (``scipy.optimize.least_squares`` on ``mj_kinematics``, inside the joint limits).
 * :func:`strike_velocity` — joint velocities giving the paddle centre a velocity (Jacobian pseudo-inverse,
-  scaled into the velocity limit).
+  scaled into the velocity limits).
 * :func:`scripted_swing` — for a throw: the ball's position at a chosen ``t_hit``, the joint goal and velocity there,
   and a QPMP swing to it from a backswing pose at rest, within the joint and velocity limits.
+
+Limits and poses are a :class:`~rskills.sim.robots.RobotSpec`'s: the kinematics' (``Kinematics.robot``), the
+simulator's (``sim.robot``), or a ``robot`` parameter defaulting to the BioRob for the pure functions.
 """
 
 from __future__ import annotations
@@ -20,9 +23,10 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from rskills.primitives import QPMP, Limits, Trajectory
-from rskills.sim import arm, world
+from rskills.sim import world
 from rskills.sim.control import FAR_AWAY
 from rskills.sim.flight import fly_ball
+from rskills.sim.robots import BIOROB, RobotSpec
 from rskills.sim.simulator import Simulator
 
 TILT = 0.5
@@ -46,16 +50,25 @@ BACKSWING = 0.25
 
 
 class Kinematics:
-    """Forward kinematics and Jacobian of the paddle centre on a scratch ``MjData`` of a world model."""
+    """Forward kinematics and Jacobian of the paddle centre on a scratch ``MjData`` of a world model.
 
-    def __init__(self, model: mujoco.MjModel):
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A flat-named world (``Simulator.model``).
+    robot : RobotSpec
+        The robot the world was built with (its joint names, limits and home pose); default the BioRob.
+    """
+
+    def __init__(self, model: mujoco.MjModel, robot: RobotSpec = BIOROB):
         self.model = model
+        self.robot = robot
         self.data = mujoco.MjData(model)
         ball = int(model.joint("ball").qposadr[0])
         self.data.qpos[ball:ball + 3] = FAR_AWAY
         self.data.qpos[ball + 3] = 1.0
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in arm.JOINT_NAMES])
-        self._vadr = np.array([model.joint(j).dofadr[0] for j in arm.JOINT_NAMES])
+        self._qadr = np.array([model.joint(j).qposadr[0] for j in robot.names.joints])
+        self._vadr = np.array([model.joint(j).dofadr[0] for j in robot.names.joints])
         self._site = model.site("paddle_centre").id
 
     def paddle(self, q) -> tuple[np.ndarray, np.ndarray]:
@@ -74,12 +87,12 @@ class Kinematics:
         return jp[:, self._vadr]
 
 
-def aim(kin: Kinematics, target, normal=NORMAL, q0=arm.HOME, normal_weight: float = 0.3,
+def aim(kin: Kinematics, target, normal=NORMAL, q0=None, normal_weight: float = 0.3,
         margin: float = 0.05) -> tuple[np.ndarray, float]:
     """Joint positions putting the paddle centre at ``target`` (3,) [m] with face normal ``normal`` (3,).
 
-    Least squares on the position error, ``normal_weight`` × the normal error and a small pull toward ``q0``,
-    within the joint limits shrunk by ``margin`` [rad].
+    Least squares on the position error, ``normal_weight`` × the normal error and a small pull toward ``q0``
+    (default the robot's home pose), within the robot's joint limits (``kin.robot``) shrunk by ``margin`` [rad].
 
     Returns
     -------
@@ -90,26 +103,30 @@ def aim(kin: Kinematics, target, normal=NORMAL, q0=arm.HOME, normal_weight: floa
     """
     target = np.asarray(target, dtype=float)
     normal = np.asarray(normal, dtype=float) / np.linalg.norm(normal)
-    q0 = np.asarray(q0, dtype=float)
+    q0 = np.asarray(kin.robot.home if q0 is None else q0, dtype=float)
 
     def residual(q):
         c, n = kin.paddle(q)
         return np.concatenate([c - target, normal_weight * (n - normal), 0.02 * (q - q0)])
 
-    lo, hi = arm.Q_MIN + margin, arm.Q_MAX - margin
+    lo, hi = kin.robot.lower + margin, kin.robot.upper - margin
     sol = least_squares(residual, np.clip(q0, lo, hi), bounds=(lo, hi))
     return sol.x, float(np.linalg.norm(kin.paddle(sol.x)[0] - target))
 
 
-def strike_velocity(kin: Kinematics, q, paddle_velocity=PADDLE_VELOCITY, limit: float = 0.9 * arm.VELOCITY_LIMIT
-                    ) -> np.ndarray:
+def strike_velocity(kin: Kinematics, q, paddle_velocity=PADDLE_VELOCITY, limit=None) -> np.ndarray:
     """Joint velocities [rad/s] (6,) giving the paddle centre ``paddle_velocity`` (3,) [m/s] at ``q``.
 
-    Least-norm solution, scaled down uniformly if a joint would exceed ``limit`` [rad/s].
+    Least-norm solution, scaled down uniformly if a joint would exceed its ``limit`` [rad/s] (a float or (6,);
+    default 0.9 × the robot's velocity limits, ``kin.robot.qd_max``).
     """
     qd = np.linalg.lstsq(kin.jacobian(q), np.asarray(paddle_velocity, dtype=float), rcond=None)[0]
-    peak = np.max(np.abs(qd))
-    return qd * min(1.0, limit / peak) if peak > 0 else qd
+    limit = np.broadcast_to(0.9 * kin.robot.velocity_limit if limit is None else np.asarray(limit, float), (6,))
+    moving = qd != 0
+    if not moving.any():
+        return qd
+    # min over joints of limit / |q̇|: with equal limits, limit / max |q̇| exactly (division is monotonic)
+    return qd * min(1.0, np.min(limit[moving] / np.abs(qd[moving])))
 
 
 @dataclass(frozen=True)
@@ -155,15 +172,15 @@ def default_planner() -> QPMP:
     return QPMP(swing_demonstration(), n_basis=60)
 
 
-def swing_limits() -> Limits:
-    """Joint position limits and ``±VELOCITY_LIMIT`` at every sample."""
-    return Limits((arm.Q_MIN, arm.Q_MAX), (-np.full(6, arm.VELOCITY_LIMIT), np.full(6, arm.VELOCITY_LIMIT)))
+def swing_limits(robot: RobotSpec = BIOROB) -> Limits:
+    """``robot``'s joint position limits and ``±qd_max`` at every sample."""
+    return Limits((robot.lower, robot.upper), (-robot.velocity_limit, robot.velocity_limit))
 
 
-def backswing_start(q_hit, qd_hit) -> np.ndarray:
-    """The swing's start pose at rest: ``q_hit − BACKSWING · q̇_hit``, inside the joint limits."""
-    return np.clip(np.asarray(q_hit) - BACKSWING * np.asarray(qd_hit), arm.Q_MIN + START_MARGIN,
-                   arm.Q_MAX - START_MARGIN)
+def backswing_start(q_hit, qd_hit, robot: RobotSpec = BIOROB) -> np.ndarray:
+    """The swing's start pose at rest: ``q_hit − BACKSWING · q̇_hit``, inside ``robot``'s joint limits."""
+    return np.clip(np.asarray(q_hit) - BACKSWING * np.asarray(qd_hit), robot.lower + START_MARGIN,
+                   robot.upper - START_MARGIN)
 
 
 def start_time(t_hit: float, duration: float) -> float:
@@ -178,7 +195,7 @@ def scripted_swing(sim: Simulator, throw, *, hit_y: float = HIT_Y, normal=NORMAL
 
     The ball's flight is sampled at 120 Hz with the arm parked (:func:`fly_ball`; resets ``sim``); ``t_hit`` is the
     frame with ``y`` nearest ``hit_y`` before the first bounce. The swing is QPMP (60 Gaussians, the thesis
-    demonstration by default) within the joint limits and :data:`arm.VELOCITY_LIMIT`.
+    demonstration by default) within the joint and velocity limits of the simulator's robot (``sim.robot``).
     """
     position, velocity = (np.asarray(x, dtype=float) for x in throw)
     t, x, xd = fly_ball(sim, position, velocity, 1.2)
@@ -188,11 +205,15 @@ def scripted_swing(sim: Simulator, throw, *, hit_y: float = HIT_Y, normal=NORMAL
     t_hit = float(t[k])
     if t_hit <= duration:
         raise ValueError(f"the ball reaches y = {hit_y} m at {t_hit:.3f} s, before a {duration} s swing could end")
-    kin = kinematics if kinematics is not None else Kinematics(sim.model)
+    robot = sim.robot
+    kin = kinematics if kinematics is not None else Kinematics(sim.model, robot)
+    if kin.robot != robot:
+        raise ValueError(f"the kinematics are of robot {kin.robot.name}, the simulator's is {robot.name} (or its "
+                         f"limits differ): build them with Kinematics(sim.model, sim.robot)")
     q_goal, aim_error = aim(kin, x[k], normal)
     qd_goal = strike_velocity(kin, q_goal, paddle_velocity)
     planner = qpmp if qpmp is not None else default_planner()
-    swing = planner.generate(backswing_start(q_goal, qd_goal), np.zeros(6), q_goal, qd_goal, duration,
-                             limits=swing_limits()).trajectory
+    swing = planner.generate(backswing_start(q_goal, qd_goal, robot), np.zeros(6), q_goal, qd_goal, duration,
+                             limits=swing_limits(robot)).trajectory
     t_start = start_time(t_hit, duration)
     return ScriptedSwing(swing, t_start, t_start + swing.duration, x[k].copy(), q_goal, qd_goal, aim_error)

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from rskills.sim import arm, robots, world
+from rskills.sim import robots, world
 from rskills.sim.robots import RobotSpec
 
 
@@ -103,7 +103,8 @@ class Simulator:
         A compiled world: the flat-named :func:`world_xml` or a composer physics' model (``arm/j1`` names, see
         :meth:`from_physics`); by default ``world_xml(robot)`` is compiled.
     robot : RobotSpec, optional
-        The robot the world was built with (its limits and home pose); default :data:`robots.BIOROB`.
+        The robot the world was built with (its limits, poses and element names); default :data:`robots.BIOROB`.
+        The other simulator modules take the robot from here (``sim.robot``).
 
     Notes
     -----
@@ -121,17 +122,18 @@ class Simulator:
         self.data = mujoco.MjData(self.model)
         m = self.model
         find = functools.partial(_element, m)
-        self._qadr = np.array([find("joint", j).qposadr[0] for j in arm.JOINT_NAMES])
-        self._vadr = np.array([find("joint", j).dofadr[0] for j in arm.JOINT_NAMES])
+        names = self.robot.names
+        self._qadr = np.array([find("joint", j).qposadr[0] for j in names.joints])
+        self._vadr = np.array([find("joint", j).dofadr[0] for j in names.joints])
         ball = find("joint", "ball")
         self._ball_q = int(ball.qposadr[0])
         self._ball_v = int(ball.dofadr[0])
-        self._act = np.array([find("actuator", a).id for a in arm.ACTUATOR_NAMES])
+        self._act = np.array([find("actuator", a).id for a in names.actuators])
         self._vsl, self._asl = as_slice(self._vadr), as_slice(self._act)
         self._paddle_site = find("site", "paddle_centre").id
         self._paddle_geom = find("geom", "paddle").id
         self._ball_geom = find("geom", "ball").id
-        self._arm_geoms = frozenset(find("geom", g).id for g in arm.ARM_GEOM_NAMES)
+        self._arm_geoms = frozenset(find("geom", g).id for g in names.geoms)
         self._home, self._q_min, self._q_max = np.array(self.robot.home), self.robot.lower, self.robot.upper
         self.ctrl_low = m.actuator_ctrlrange[self._act, 0].copy()
         self.ctrl_high = m.actuator_ctrlrange[self._act, 1].copy()
@@ -191,7 +193,7 @@ class Simulator:
         mujoco.mj_forward(m, d)
 
     def step(self, torques, n: int = 1) -> None:
-        """Apply joint torques [N·m] (shape (6,), clipped by MuJoCo to ±:data:`arm.EFFORT_LIMIT`) for ``n`` steps.
+        """Apply joint torques [N·m] (shape (6,), clipped by MuJoCo to the robot's effort limits) for ``n`` steps.
 
         Raises
         ------
@@ -208,7 +210,7 @@ class Simulator:
     def step_pd(self, q_ref, qd_ref, kp, kd, feedforward=None, n: int = 1) -> None:
         """PD control evaluated by MuJoCo at every one of ``n`` steps (no Python in the loop).
 
-        Torque ``τ = kp (q_ref − q) + kd (qd_ref − q̇) + feedforward`` [N·m], clipped to ±:data:`arm.EFFORT_LIMIT`,
+        Torque ``τ = kp (q_ref − q) + kd (qd_ref − q̇) + feedforward`` [N·m], clipped to the robot's effort limits,
         recomputed from the state at each physics step (the references are held). Implemented by turning the
         motors ``a1``…``a6`` into affine servos of this model (``gainprm``/``biasprm``); :meth:`step` turns them
         back into torque motors. Shares the model with nothing else (see :meth:`from_physics`).

@@ -1,7 +1,7 @@
 """The learned striker's plumbing: a CrKR output γ = (q_hit, q̇_hit, t_hit) (13,) → a QPMP swing; demonstrations.
 
 * :data:`OUTPUT_LOW`, :data:`OUTPUT_HIGH` — bounds of the 13-D output (reference-values.md §1, adapted: the
-  joint velocities to this arm's :data:`arm.VELOCITY_LIMIT` and ``t_hit`` to what a swing of
+  joint velocities to the robot's velocity limits and ``t_hit`` to what a swing of
   :data:`scripted.SWING_DURATION` can reach in this simulator, see :func:`output_bounds`).
 * :func:`plan_swing` — the swing for a goal: from the scripted striker's backswing pose at rest
   (``q_hit − BACKSWING · q̇_hit``) to the goal, QPMP within the joint and velocity limits, started at
@@ -18,8 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rskills.primitives import QPMP, QPMPInfeasibleError, Trajectory
-from rskills.sim import arm
 from rskills.sim.referee import TrialOutcome, not_executed
+from rskills.sim.robots import BIOROB, RobotSpec
 from rskills.sim.scripted import (
     SWING_DURATION,
     Kinematics,
@@ -36,21 +36,23 @@ OUTPUT_DIM = 13
 """6 joint positions [rad], 6 joint velocities [rad/s] at the hit, and ``t_hit`` [s] since the launch."""
 T_HIT_MAX = 1.0
 """Upper bound of ``t_hit`` [s]: this simulator's throws reach the robot at 0.55–0.75 s (the thesis: 1.7 s)."""
-def output_bounds(duration: float = SWING_DURATION, t_hit_max: float = T_HIT_MAX, decision_time: float = 0.0
-                  ) -> np.ndarray:
-    """Bounds (13, 2) of the output: joint limits, ``±VELOCITY_LIMIT``,
+def output_bounds(duration: float = SWING_DURATION, t_hit_max: float = T_HIT_MAX, decision_time: float = 0.0,
+                  robot: RobotSpec = BIOROB) -> np.ndarray:
+    """Bounds (13, 2) of the output: ``robot``'s joint limits, ``±qd_max``,
     ``t_hit ∈ [decision_time + duration, t_hit_max]``.
 
-    The thesis bounds q̇ to ±3 rad/s and ``t_hit`` to [0.3, 1.7] s; here a q̇ beyond the arm's 2.617 rad/s could
-    not be planned, and a ``t_hit`` before ``decision_time + duration`` would start the swing before the decision
-    [s after the launch; 0 for the launch state].
+    The thesis bounds q̇ to ±3 rad/s and ``t_hit`` to [0.3, 1.7] s; here a q̇ beyond the robot's limits (the
+    BioRob's 2.617 rad/s) could not be planned, and a ``t_hit`` before ``decision_time + duration`` would start
+    the swing before the decision [s after the launch; 0 for the launch state].
     """
+    if robot.dofs * 2 + 1 != OUTPUT_DIM:
+        raise ValueError(f"the striker's output is {OUTPUT_DIM}-D (6 joints); robot {robot.name} has {robot.dofs}")
     earliest = decision_time + duration
     if not (decision_time >= 0 and earliest < t_hit_max):
         raise ValueError(f"the decision time {decision_time} s (>= 0) plus the swing duration {duration} s must be "
                          f"below t_hit_max {t_hit_max} s")
-    low = np.concatenate([arm.Q_MIN, np.full(6, -arm.VELOCITY_LIMIT), [earliest]])
-    high = np.concatenate([arm.Q_MAX, np.full(6, arm.VELOCITY_LIMIT), [t_hit_max]])
+    low = np.concatenate([robot.lower, -robot.velocity_limit, [earliest]])
+    high = np.concatenate([robot.upper, robot.velocity_limit, [t_hit_max]])
     return np.column_stack([low, high])
 
 
@@ -93,7 +95,8 @@ class StrikePlan:
     infeasible: str | None = None
 
 
-def plan_swing(goal, *, duration: float = SWING_DURATION, planner: QPMP | None = None, start=None) -> StrikePlan:
+def plan_swing(goal, *, duration: float = SWING_DURATION, planner: QPMP | None = None, start=None,
+               robot: RobotSpec = BIOROB) -> StrikePlan:
     """Plan the swing reaching ``goal`` = (q_hit (6,), q̇_hit (6,), t_hit) (13,).
 
     Parameters
@@ -106,6 +109,8 @@ def plan_swing(goal, *, duration: float = SWING_DURATION, planner: QPMP | None =
         Default :func:`default_planner` (build it once and pass it in a loop: it caches its plans).
     start : (6,) array, optional
         A fixed start pose at rest [rad]; default the backswing rule :func:`backswing_start`.
+    robot : RobotSpec
+        Whose joint and velocity limits bound the goal and the swing (default the BioRob; pass ``sim.robot``).
 
     Returns
     -------
@@ -124,16 +129,17 @@ def plan_swing(goal, *, duration: float = SWING_DURATION, planner: QPMP | None =
         return refuse(f"the goal is not finite: {goal}")
     if t_start < 0:
         return refuse(f"t_hit {t_hit:.3f} s is before the end of a {duration} s swing started at the launch")
-    outside = np.flatnonzero((q_hit < arm.Q_MIN) | (q_hit > arm.Q_MAX))
+    outside = np.flatnonzero((q_hit < robot.lower) | (q_hit > robot.upper))
     if len(outside):
         return refuse(f"q_hit of joint {int(outside[0]) + 1} is outside the joint limits: {q_hit[outside[0]]:.3f}")
-    fast = np.flatnonzero(np.abs(qd_hit) > arm.VELOCITY_LIMIT)
+    fast = np.flatnonzero(np.abs(qd_hit) > robot.velocity_limit)
     if len(fast):
         return refuse(f"q̇_hit of joint {int(fast[0]) + 1} exceeds the velocity limit: {qd_hit[fast[0]]:.3f}")
-    q_start = backswing_start(q_hit, qd_hit) if start is None else np.asarray(start, dtype=float)
+    q_start = backswing_start(q_hit, qd_hit, robot) if start is None else np.asarray(start, dtype=float)
     planner = planner if planner is not None else default_planner()
     try:
-        swing = planner.generate(q_start, np.zeros(6), q_hit, qd_hit, duration, limits=swing_limits()).trajectory
+        swing = planner.generate(q_start, np.zeros(6), q_hit, qd_hit, duration,
+                                 limits=swing_limits(robot)).trajectory
     except QPMPInfeasibleError as error:
         return refuse(str(error))
     return StrikePlan(goal, swing, t_start, t_start + swing.duration)
@@ -224,7 +230,7 @@ def demonstrations(sim: Simulator, throws, *, duration: float = SWING_DURATION, 
     costs : (n,) array
         The trial's cost (eq. 8), whether or not it succeeded (:func:`demonstrate` gives the outcome).
     """
-    kinematics = kinematics if kinematics is not None else Kinematics(sim.model)
+    kinematics = kinematics if kinematics is not None else Kinematics(sim.model, sim.robot)
     planner = planner if planner is not None else default_planner()
     rows = [demonstrate(sim, throw, duration=duration, kinematics=kinematics, planner=planner) for throw in throws]
     return (np.array([r[0] for r in rows]).reshape(-1, 6), np.array([r[1] for r in rows]).reshape(-1, OUTPUT_DIM),

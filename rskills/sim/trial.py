@@ -28,7 +28,7 @@ import weakref
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim import arm, world
+from rskills.sim import world
 from rskills.sim.collision import INTERVAL, CollisionChecker
 from rskills.sim.control import ArmController, BlockLog, SwingRefused, block_ends, check_swing
 from rskills.sim.referee import Referee, TrialOutcome, not_executed
@@ -58,8 +58,8 @@ class TrialRunner:
     def __init__(self, sim: Simulator, controller: ArmController | None = None, margin: float = 0.0):
         self.sim = sim
         self.controller = controller if controller is not None else ArmController(sim)
-        self.referee = Referee(sim.model)
-        self.checker = CollisionChecker(sim.model, margin)
+        self.referee = Referee(sim.model, sim.robot)
+        self.checker = CollisionChecker(sim.model, margin, sim.robot)
 
     def __call__(self, throw, swing: Trajectory, t_start: float, recorder=None, record_every: int = 1, *,
                  time_limit: float = TIME_LIMIT, check_collisions: bool = True, collision_interval: float = INTERVAL,
@@ -77,7 +77,7 @@ class TrialRunner:
         h = sim.timestep
         s_start = round(t_start / h)
         try:
-            check_swing(swing)
+            check_swing(swing, robot=sim.robot)
         except SwingRefused as refused:
             duration = float(np.ptp(np.asarray(swing.t, dtype=float)))
             t_hit = (s_start + (round(duration / h) if np.isfinite(duration) else 0)) * h
@@ -98,7 +98,8 @@ class TrialRunner:
         if time_limit <= t_hit:
             raise ValueError(f"time_limit {time_limit} s must be after t_hit {t_hit} s")
         s_end = round(time_limit / h)
-        sim.reset(position, velocity, q=np.clip(swing.q[0], arm.Q_MIN, arm.Q_MAX), qd=swing.qd[0])
+        robot = sim.robot
+        sim.reset(position, velocity, q=np.clip(swing.q[0], robot.lower, robot.upper), qd=swing.qd[0])
         ref.start(s_hit)
         logs: list[BlockLog] = []
         # 2. wait
@@ -148,7 +149,8 @@ class TrialRunner:
             tf = np.concatenate([[0.0], log.step[frames] * h])
             bp = np.vstack([position, log.ball_position[frames]])
             bv = np.vstack([velocity, log.ball_velocity[frames]])
-            first_paddle = self.referee.paddle_position(np.clip(swing.q[0], arm.Q_MIN, arm.Q_MAX))
+            robot = self.sim.robot
+            first_paddle = self.referee.paddle_position(np.clip(swing.q[0], robot.lower, robot.upper))
             # One message per trial, like a trajectory: per-sample ball records cost more than the trial itself.
             recorder.arrays(f"{topic}/ball", time=time, attrs={"kind": "ball_truth"}, t=tf, position=bp,
                             velocity=bv)

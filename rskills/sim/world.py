@@ -86,10 +86,20 @@ Kutta lift, Magnus lift (reference-values §2; Magnus ≈ 1.47 with the added-ma
 BALL_PARK = np.array([3.0, 3.0, BALL_RADIUS])
 """Where an unused ball rests [m]: on the floor, far from everything."""
 
-BALL_PAIRS = {"ball_table": ("table", contacts.TABLE), "ball_net": ("net", contacts.NET),
-              "ball_floor": ("floor", contacts.FLOOR), "ball_paddle": ("paddle", contacts.PADDLE),
-              **{f"ball_{g}": (g, contacts.ARM) for g in arm.ARM_GEOM_NAMES if g != "paddle"}}
-"""Name of each ball ``<pair>`` → (the other geom, its parameters)."""
+
+
+def ball_pairs(arm_geoms: tuple[str, ...]) -> dict[str, tuple[str, contacts.PairParameters]]:
+    """Name of each ball ``<pair>`` → (the other geom, its parameters), for an arm whose colliding geoms are
+    ``arm_geoms`` (``robot.names.geoms``; one of them ``"paddle"``)."""
+    if "paddle" not in arm_geoms:
+        raise ValueError(f"the arm's geoms must include 'paddle', got {list(arm_geoms)}")
+    return {"ball_table": ("table", contacts.TABLE), "ball_net": ("net", contacts.NET),
+            "ball_floor": ("floor", contacts.FLOOR), "ball_paddle": ("paddle", contacts.PADDLE),
+            **{f"ball_{g}": (g, contacts.ARM) for g in arm_geoms if g != "paddle"}}
+
+
+BALL_PAIRS = ball_pairs(arm.ARM_GEOM_NAMES)
+"""The BioRob's ball ``<pair>``s (:func:`ball_pairs`)."""
 
 
 def _f(value: float) -> str:

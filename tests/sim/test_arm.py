@@ -1,5 +1,7 @@
 """The arm's MJCF is built from the robot's spec: its joint and effort limits reach the compiled model."""
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -17,7 +19,7 @@ def test_limits_come_from_the_spec():
     np.testing.assert_array_equal(m.jnt_range, np.column_stack([arm.Q_MIN, arm.Q_MAX]))
     np.testing.assert_array_equal(m.actuator_ctrlrange, np.column_stack([-arm.EFFORT_LIMIT, arm.EFFORT_LIMIT]))
     np.testing.assert_array_equal(m.actuator_forcerange, m.actuator_ctrlrange)
-    narrow = BIOROB.with_limits(q_min=arm.Q_MIN / 2, q_max=arm.Q_MAX / 2)
+    narrow = dataclasses.replace(BIOROB, q_min=arm.Q_MIN / 2, q_max=arm.Q_MAX / 2, park=BIOROB.home)  # PARK is outside
     np.testing.assert_array_equal(_model(narrow).jnt_range, np.column_stack([arm.Q_MIN / 2, arm.Q_MAX / 2]))
 
 

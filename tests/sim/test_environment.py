@@ -1,5 +1,7 @@
 """The composer environment: entities, dm_env API, options, the fast path's model and trajectories, seeding, checks."""
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -143,7 +145,7 @@ def test_a_simulator_on_the_composer_physics_resolves_the_prefixed_names(env):
 
 
 def test_the_environment_is_built_from_the_robot_spec():
-    narrow = BIOROB.with_limits(q_min=Q_MIN / 2, q_max=Q_MAX / 2)
+    narrow = dataclasses.replace(BIOROB, q_min=Q_MIN / 2, q_max=Q_MAX / 2, park=BIOROB.home)  # PARK is outside
     env = make_env(0, robot=narrow)
     np.testing.assert_array_equal(env.physics.named.model.jnt_range["arm/j2"], [Q_MIN[1] / 2, Q_MAX[1] / 2])
     assert env.task.robot is narrow

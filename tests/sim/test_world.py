@@ -1,5 +1,7 @@
 """The world composed of entities: arena, arm at its mount, free ball, and the ball pairs that survive composition."""
 
+import dataclasses
+
 import mujoco
 import numpy as np
 import pytest
@@ -62,7 +64,7 @@ def test_flat_names_and_prefixed_names():
 
 
 def test_the_world_follows_the_robot_spec():
-    narrow = BIOROB.with_limits(q_min=arm.Q_MIN / 2, q_max=arm.Q_MAX / 2)
+    narrow = dataclasses.replace(BIOROB, q_min=arm.Q_MIN / 2, q_max=arm.Q_MAX / 2, park=BIOROB.home)  # PARK is outside
     m = mujoco.MjModel.from_xml_string(world.world_xml(narrow))
     np.testing.assert_array_equal(m.jnt_range[[m.joint(j).id for j in arm.JOINT_NAMES]],
                                   np.column_stack([arm.Q_MIN / 2, arm.Q_MAX / 2]))

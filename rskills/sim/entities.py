@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 from dm_control import composer, mjcf
 
-from rskills.sim import arm, world
+from rskills.sim import arm, jaco, world
 from rskills.sim.robots import RobotSpec
 
 ARENA_GEOMS = ("table", "net", "floor")
@@ -37,7 +37,8 @@ class TableTennisArena(composer.Arena):
 
 
 class Arm(composer.Entity):
-    """The robot's arm with its paddle, built from a :class:`RobotSpec` (:func:`rskills.sim.arm.arm_xml`).
+    """The robot's arm with its paddle, built from a :class:`RobotSpec` (:func:`rskills.sim.arm.arm_xml` for the
+    BioRob, :func:`rskills.sim.jaco.jaco_model` for the Jaco).
 
     Attributes
     ----------
@@ -52,7 +53,10 @@ class Arm(composer.Entity):
 
     def _build(self, robot: RobotSpec) -> None:
         self.robot = robot
-        self._mjcf_root = mjcf.from_xml_string(arm.arm_xml(robot))
+        if robot.model == "jaco":
+            self._mjcf_root = jaco.jaco_model(robot)
+        else:
+            self._mjcf_root = mjcf.from_xml_string(arm.arm_xml(robot))
         names = robot.names
         self.joints = tuple(self._mjcf_root.find("joint", j) for j in names.joints)
         self.actuators = tuple(self._mjcf_root.find("actuator", a) for a in names.actuators)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from rskills.sim import arm
+from rskills.sim import arm, jaco
 
 
 @dataclass(frozen=True)
@@ -39,6 +39,7 @@ class ArmNames:
 
 MODEL_NAMES: dict[str, ArmNames] = {
     "biorob": ArmNames(arm.JOINT_NAMES, arm.ACTUATOR_NAMES, ("base", *arm.ARM_BODY_NAMES), arm.ARM_GEOM_NAMES),
+    "jaco": ArmNames(jaco.JOINT_NAMES, jaco.ACTUATOR_NAMES, jaco.BODY_NAMES, jaco.GEOM_NAMES),
 }
 """Element names of each MJCF arm the simulator can build (:class:`rskills.sim.entities.Arm`)."""
 MODELS = tuple(MODEL_NAMES)
@@ -180,11 +181,16 @@ BIOROB = RobotSpec(name="biorob", q_min=arm.Q_MIN, q_max=arm.Q_MAX, qd_max=(arm.
                    effort_limit=arm.EFFORT_LIMIT, home=arm.HOME, model="biorob", park=arm.PARK)
 """The BioRob X6 of the thesis (values from :mod:`rskills.sim.arm`)."""
 
+JACO = RobotSpec(name="jaco", q_min=jaco.Q_MIN, q_max=jaco.Q_MAX, qd_max=jaco.VELOCITY_LIMIT,
+                 effort_limit=jaco.EFFORT_LIMIT, home=jaco.HOME, model="jaco", park=jaco.PARK)
+"""The Kinova Jaco (dm_control's arm) with the paddle, at its real velocity and torque limits
+(:mod:`rskills.sim.jaco`)."""
+
 ONE_DOF = RobotSpec(name="one_dof", q_min=(-2.0,), q_max=(2.0,), qd_max=(50.0,), effort_limit=None, home=(0.0,))
 """The single joint of the imitation experiments (Figs. 3–8); not simulated. Its limits describe the joint;
 each figure states the limits its QP enforces (Fig. 5: ±2.0 rad)."""
 
-ROBOTS: dict[str, RobotSpec] = {r.name: r for r in (BIOROB, ONE_DOF)}
+ROBOTS: dict[str, RobotSpec] = {r.name: r for r in (BIOROB, JACO, ONE_DOF)}
 """Known robots by name."""
 
 

@@ -101,7 +101,7 @@ class Simulator:
     ----------
     model : mujoco.MjModel, optional
         A compiled world: the flat-named :func:`world_xml` or a composer physics' model (``arm/j1`` names, see
-        :meth:`from_physics`); by default ``world_xml(robot)`` is compiled.
+        :meth:`from_physics`); by default ``world.compile_world(robot)``.
     robot : RobotSpec, optional
         The robot the world was built with (its limits, poses and element names); default :data:`robots.BIOROB`.
         The other simulator modules take the robot from here (``sim.robot``).
@@ -118,7 +118,7 @@ class Simulator:
             raise TypeError(f"robot must be a RobotSpec, got {type(self.robot).__name__}")
         if self.robot.dofs != 6:
             raise ValueError(f"the simulator drives 6-joint arms; robot {self.robot.name} has {self.robot.dofs}")
-        self.model = model if model is not None else mujoco.MjModel.from_xml_string(world.world_xml(self.robot))
+        self.model = model if model is not None else world.compile_world(self.robot)
         self.data = mujoco.MjData(self.model)
         m = self.model
         find = functools.partial(_element, m)

@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import functools
 
+import mujoco
 import numpy as np
 
 from rskills.perception.ball_model import (  # one ball, one air
@@ -195,3 +196,16 @@ def world_xml(robot: RobotSpec = BIOROB) -> str:
     from rskills.sim import entities  # composes with dm_control's mjcf, which imports this module
 
     return entities.flat_xml(entities.build_world(robot).arena)
+
+
+@functools.cache
+def world_assets(robot: RobotSpec = BIOROB) -> dict[str, bytes]:
+    """The files :func:`world_xml` refers to (the Jaco's meshes), by the names it uses; empty for the BioRob."""
+    from rskills.sim import entities
+
+    return entities.build_world(robot).arena.mjcf_model.get_assets()
+
+
+def compile_world(robot: RobotSpec = BIOROB) -> mujoco.MjModel:
+    """The fast path's compiled world: :func:`world_xml` with its :func:`world_assets`."""
+    return mujoco.MjModel.from_xml_string(world_xml(robot), world_assets(robot))

@@ -9,7 +9,7 @@ from paths import run
 from experiments.run import check_config, run_experiment
 from experiments.schema import robot_spec
 from rskills.sim import robots
-from rskills.sim.robots import BIOROB, ONE_DOF
+from rskills.sim.robots import BIOROB, JACO, ONE_DOF
 
 FAST = ("robot=biorob", "robot.qd_max=[3,3,3,3,3,3]")
 """The BioRob with the thesis's ±3 rad/s instead of its own 2.617 rad/s."""
@@ -94,3 +94,14 @@ def test_the_tracking_study_runs_with_an_overridden_robot(tmp_path):
     summary = reader.read("/tracking/2mm/0pct/chi2/summary")[0].values
     assert summary["throws"] == 2 and summary["median_before"] < 0.03
     assert reader.config()["robot"]["qd_max"] == [3.0] * 6
+
+
+def test_the_striker_runs_on_the_jaco(compose_config, tmp_path):
+    assert check_config(compose_config("experiment=fig9", "robot=jaco")) == JACO
+    reader = run(tmp_path, "experiment=fig9", "experiment.epochs=1", "experiment.train_throws=4",
+                 "experiment.test_throws=4", "logging.progress=false", "robot=jaco")
+    trials = reader.read("/trials")
+    assert len(trials) == 12 and all(r.outcome["executed"] for r in trials)
+    goals = np.array([r.outcome["goal"] for r in trials])
+    assert np.all(np.abs(goals[:, 6:12]) <= np.array(JACO.qd_max))  # the Jaco's 0.63 / 0.84 rad/s
+    assert any(r.outcome["success"] for r in trials)  # measured: 6 of the 12

@@ -20,7 +20,7 @@ def test_the_biorob_is_built_from_the_arm_constants():
 
 
 def test_registry_and_unknown_names():
-    assert get_robot("biorob") is BIOROB and set(ROBOTS) == {"biorob", "one_dof"}
+    assert get_robot("biorob") is BIOROB and set(ROBOTS) == {"biorob", "jaco", "one_dof"}
     with pytest.raises(ValueError, match=r"unknown robot 'kuka'.*biorob"):
         get_robot("kuka")
 

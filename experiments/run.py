@@ -111,7 +111,8 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     recorder = Recorder if run_dir is None else checkpoint.CountingRecorder
     with recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
-                  rerun=cfg.logging.rerun.value, chunk_size=cfg.logging.chunk_size) as rec:
+                  rerun=cfg.logging.rerun.value, chunk_size=cfg.logging.chunk_size,
+                  compression=cfg.logging.compression) as rec:
         if run_dir is None:
             RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
         else:

@@ -127,6 +127,7 @@ class LoggingConfig:
     rerun: RerunMode = RerunMode.off
     progress: bool = True
     chunk_size: int = 1024 * 1024
+    compression: str = "lz4"  # MCAP chunk compression: "lz4", "zstd" or "none" (rskills.logs.Recorder)
 
 
 @dataclass

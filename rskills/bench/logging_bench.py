@@ -105,8 +105,8 @@ def bench_logging(trials: int = 40, warmup: int = 2, limited: bool = True) -> di
 def bench_logging_table_tennis(trials: int = 30, warmup: int = 2) -> dict:
     """Logging cost of a table-tennis trial (``rskills.sim.run_trial``) against the trial's own compute.
 
-    A trial flies the ball, executes a scripted strike in MuJoCo (computed torque at 1.2 kHz, physics at
-    2.4 kHz), follows the ball to its next bounce and referees it; the recording is the planned and executed
+    A trial flies the ball, executes a scripted strike in MuJoCo (computed torque at 600 Hz, physics at
+    1.8 kHz), follows the ball to its next bounce and referees it; the recording is the planned and executed
     joint trajectories, the ball's flight and the paddle at 120 Hz, and the outcome. The strikes are planned
     beforehand (not timed). Compute is a trial without a recorder; logging is the extra time of the same
     trial with one (means over alternating runs, the last chunk and close amortised).

@@ -1,4 +1,4 @@
-"""Run logs: typed records → MCAP (protobuf, zstd, provenance), read back, and viewed in Rerun.
+"""Run logs: typed records → MCAP (protobuf, LZ4 or zstd chunks, provenance), read back, and viewed in Rerun.
 
 Write with :class:`Recorder`, read with :class:`LogReader` (or :func:`read_log`), replay with
 ``python -m rskills.logs.replay RUN [--save out.rrd]``.

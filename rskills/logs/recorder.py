@@ -26,6 +26,8 @@ from .schema import SCHEMA_NAME, schema_bytes
 TYPE_KEY = "rskills.type"  # channel metadata key naming the record type
 FOXGLOVE_SUFFIX = "/foxglove"
 DEFAULT_CHUNK_SIZE = 1024 * 1024  # bytes
+COMPRESSIONS = {"lz4": CompressionType.LZ4, "zstd": CompressionType.ZSTD, "none": CompressionType.NONE}
+"""Chunk compressions a Recorder can write (the reader reads all three)."""
 
 
 class _FlushingFile(io.BufferedWriter):
@@ -55,7 +57,7 @@ def _time_ns(topic: str, time: float) -> int:
 
 
 class Recorder:
-    """Record one run to an MCAP file (zstd chunks, protobuf, provenance metadata), optionally to Rerun.
+    """Record one run to an MCAP file (compressed chunks, protobuf, provenance metadata), optionally to Rerun.
 
     Message log and publish times are the ``time`` arguments (simulated s → ns), never the wall clock, so
     the same inputs give byte-identical messages. Use as a context manager; on an exception inside the
@@ -78,19 +80,25 @@ class Recorder:
         Rerun file for ``rerun="file"``; default ``path`` with suffix ``.rrd``.
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
+    compression : {"lz4", "zstd", "none"}
+        Chunk compression. LZ4 (the default) costs about as little as none and keeps most of what zstd saves on
+        float64 samples (measured on a table-tennis trial: 144 kB against zstd's 125 kB and none's 152 kB, at
+        ~0.9 ms of logging against ~1.5 ms for zstd).
     """
 
     def __init__(self, path: str | Path, *, experiment: str, config: Mapping[str, Any], seed: int,
                  rerun: Literal["off", "live", "file"] = "off", rrd_path: str | Path | None = None,
-                 chunk_size: int = DEFAULT_CHUNK_SIZE) -> None:
+                 chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4") -> None:
         if rerun not in ("off", "live", "file"):
             raise ValueError(f"Recorder: rerun must be 'off', 'live' or 'file', got {rerun!r}")
+        if compression not in COMPRESSIONS:
+            raise ValueError(f"Recorder: compression must be one of {list(COMPRESSIONS)}, got {compression!r}")
         if not isinstance(config, Mapping):
             raise TypeError(f"Recorder: config must be a mapping, got {type(config).__name__}")
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = _FlushingFile(io.FileIO(self.path, "wb"))
-        self._writer = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._writer = Writer(self._file, chunk_size=chunk_size, compression=COMPRESSIONS[compression])
         self._writer.start(profile="rskills", library="rskills.logs")
         for name, data in provenance(experiment, _plain(config), int(seed)).items():
             self._writer.add_metadata(name, data)

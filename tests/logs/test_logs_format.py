@@ -23,7 +23,7 @@ def test_every_channel_has_a_protobuf_schema_and_decodes_generically(make_run):
     with open(path, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         summary = reader.get_summary()
-        assert summary.chunk_indexes and all(ci.compression == "zstd" for ci in summary.chunk_indexes)
+        assert summary.chunk_indexes and all(ci.compression == "lz4" for ci in summary.chunk_indexes)  # the default
         for ch in summary.channels.values():
             assert ch.schema_id != 0, ch.topic
             assert ch.message_encoding == "protobuf", ch.topic

@@ -106,3 +106,27 @@ def test_foreign_mcap_raises_log_error(tmp_path):
 def test_missing_file_raises_file_not_found(tmp_path):
     with pytest.raises(FileNotFoundError, match="missing.mcap"):
         LogReader(tmp_path / "missing.mcap")
+
+
+@pytest.mark.parametrize("compression", ["lz4", "zstd", "none"])
+def test_every_compression_reads_back_whole_and_truncated(tmp_path, compression):
+    path = tmp_path / f"{compression}.mcap"
+    with Recorder(path, experiment="unit", config=CONFIG, seed=7, chunk_size=4096, compression=compression) as rec:
+        record_everything(rec, n_trials=4)
+    reference = tmp_path / "reference.mcap"
+    with Recorder(reference, experiment="unit", config=CONFIG, seed=7, chunk_size=4096, compression="none") as rec:
+        record_everything(rec, n_trials=4)
+    assert _all_records(LogReader(path)).keys() == _all_records(LogReader(reference)).keys()
+    for topic, records in _all_records(LogReader(path)).items():
+        want = _all_records(LogReader(reference))[topic]
+        assert [r.to_bytes() for r in records] == [r.to_bytes() for r in want], topic
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with pytest.warns(UserWarning, match="truncated"):
+        assert sum(len(v) for v in _all_records(LogReader(path)).values()) > 0
+
+
+def test_an_unknown_compression_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="compression must be one of"):
+        Recorder(tmp_path / "x.mcap", experiment="unit", config=CONFIG, seed=7, compression="gzip")
+    assert not (tmp_path / "x.mcap").exists()

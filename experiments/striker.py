@@ -2,7 +2,8 @@
 
 The state is the exact launch state or the ball tracker's estimate at a decision time (``state_source``,
 :mod:`experiments.decision`; a swing that would start before the decision is infeasible). Five successful
-scripted strikes (:func:`rskills.sim.striker.demonstrate`) start CrKR. Epoch 0 is the test set
+scripted strikes (:func:`rskills.sim.striker.demonstrate`), on throws spread over the launch box by default
+(``demo_selection``), start CrKR. Epoch 0 is the test set
 played by that initial policy; every later epoch plays ``train_throws`` exploration throws (γ drawn from CrKR,
 truncated to the output bounds; only successful trials are added) and then the fixed test set (the mean, clipped
 to the output bounds).
@@ -74,7 +75,7 @@ def kernels(kind: str):
     if kind == "launch":
         ranges = LAUNCH_HIGH - LAUNCH_LOW
         return SEARD(1.0, np.where(ranges > 0, ranges, 1.0))
-    raise ValueError(f"kernel must be 'thesis' or 'launch', got {kind!r}")
+    raise ValueError(f"kernel must be one of {list(KERNELS)}, got {kind!r}")
 
 
 def output_bounds(exp: DictConfig, robot: RobotSpec) -> np.ndarray:
@@ -129,7 +130,7 @@ def _demonstrations(exp: DictConfig, sim: Simulator, thrower: Thrower, kin: Kine
     elif exp.demo_selection == "random":
         candidates = iter(lambda: thrower.sample(rng), None)
     else:
-        raise ValueError(f"demo_selection must be 'spread' or 'random', got {exp.demo_selection!r}")
+        raise ValueError(f"demo_selection must be one of {list(DEMO_SELECTIONS)}, got {exp.demo_selection!r}")
     for attempt, throw in zip(range(DEMO_ATTEMPTS * exp.demonstrations), candidates):
         if len(states) == exp.demonstrations:
             break

@@ -30,11 +30,14 @@ class FigureSpec:
         The experiment whose runs it is drawn from (``conf/experiment/<experiment>.yaml``).
     sweep : bool
         Drawn from every run of the experiment's sweep (``results/runs/<experiment>/sweep/*``).
+    job : str, optional
+        Drawn from this one job of the sweep (``results/runs/<experiment>/sweep/<job>``).
     """
 
     name: str
     experiment: str
     sweep: bool = False
+    job: str | None = None
 
     @property
     def draw(self) -> Callable[[list[LogReader]], Figure]:
@@ -43,6 +46,8 @@ class FigureSpec:
 
     def default_runs(self, root: Path = RUNS) -> list[Path]:
         """The run directories ``make <name>`` writes."""
+        if self.job is not None:
+            return [root / self.experiment / "sweep" / self.job]
         if self.sweep:
             return sorted(path.parent for path in (root / self.experiment / "sweep").glob("*/log.mcap")) or [
                 root / self.experiment / "sweep" / "<none>"]
@@ -60,7 +65,7 @@ class FigureSpec:
         for run in runs:
             path = run / "log.mcap" if run.suffix != ".mcap" else run
             if not path.is_file():
-                command = "make sweep" if self.sweep else f"python -m experiments.run experiment={self.experiment}"
+                command = "make sweep" if self.sweep or self.job else f"python -m experiments.run experiment={self.experiment}"
                 raise MissingRunError(
                     f"{self.name}: no log at {path}. Run the experiment first: `make {self.name}` (or `{command}`)")
             readers.append(LogReader(path))
@@ -70,5 +75,7 @@ class FigureSpec:
 FIGURES = {name: FigureSpec(name, name)
            for name in ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig11", "sparsification",
                         "tracking")}
+FIGURES["fig1"] = FigureSpec("fig1", "play")
+FIGURES["policy"] = FigureSpec("policy", "fig9", job="learner.lam=1.0,seed=0")  # the best λ's first seed
 FIGURES["lambda_sweep"] = FigureSpec("lambda_sweep", "lambda_sweep", sweep=True)
 FIGURES["fig9"] = FigureSpec("fig9", "fig9", sweep=True)

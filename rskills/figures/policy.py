@@ -1,0 +1,125 @@
+"""The learned policy drawn in Cartesian space (thesis Section VII: "the learned policy can be visualized by
+variating one of the input state dimensions and plotting the resulting policy for the joint positions in cartesian
+space by computing the forward kinematics").
+
+The final CrKR policy of a striker run is rebuilt from its log: the config's learner fitted on the
+``experiment.demonstrations`` first ``/learner/sample`` records and given the others in order by ``add``, the same
+calls the run made (and a resumed run makes, :mod:`experiments.checkpoint`), so it is the run's last policy. One
+launch-state dimension at a time (:data:`SWEPT`: x, ẋ, ż; ``y`` is fixed by the thrower and ``ẏ`` matters less) is
+swept across the thrower's box with the others at its centre. For each state the policy's mean joint goal (clipped
+to the output bounds, as a test trial plays it) is put through the arm's forward kinematics: the paddle centre at
+the hit, with CrKR's ±2σ carried through the paddle's Jacobian (linearised: σ_p² = Σ_j J_ij² σ_qj²). Beside it, the
+ball's centre at the policy's hitting time, predicted by the tracker's flight model with the table bounce
+(:func:`rskills.perception.ball_model.predict_path`) from the same launch state.
+"""
+
+from __future__ import annotations
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.figure import Figure
+from omegaconf import OmegaConf
+
+from rskills.figures.scene import Scene
+from rskills.logs import LogReader
+from rskills.perception.ball_model import Table, predict_path
+from rskills.sim import world
+from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+
+SWEPT = ((0, "launch x [m]"), (3, "launch ẋ [m/s]"), (5, "launch ż [m/s]"))
+"""Launch-state dimensions swept, one panel column each."""
+POINTS = 41
+"""States per sweep."""
+PADDLE_SITE = "paddle_centre"
+TABLE = Table(height=world.TABLE_HEIGHT,
+              x_limits=(world.TABLE_CENTRE_X - world.TABLE_WIDTH / 2, world.TABLE_CENTRE_X + world.TABLE_WIDTH / 2),
+              y_limits=(world.TABLE_END_Y - world.TABLE_LENGTH, world.TABLE_END_Y))
+"""The table the ball bounces on, in the world frame (the launch state's)."""
+
+
+def final_policy(reader: LogReader):
+    """The run's last CrKR policy (module docstring) and its output bounds (13, 2).
+
+    Raises
+    ------
+    ValueError
+        If the log is not a striker run's or holds fewer samples than its demonstrations.
+    """
+    from experiments.striker import make_learner, output_bounds  # the run's own construction (issue 11: skill/)
+    from experiments.schema import robot_spec
+
+    cfg = OmegaConf.create(reader.config())
+    if cfg.get("experiment", {}).get("kind") != "striker":
+        raise ValueError(f"{reader.path}: not a striker run (experiment.kind is "
+                         f"{cfg.get('experiment', {}).get('kind')!r})")
+    samples = reader.read("/learner/sample")
+    fitted = int(cfg.experiment.demonstrations)
+    if len(samples) < fitted:
+        raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
+    robot = robot_spec(cfg.robot)
+    learner = make_learner(cfg, robot)
+    learner.fit(np.array([s.state for s in samples[:fitted]]), np.array([s.goal for s in samples[:fitted]]),
+                np.array([s.cost for s in samples[:fitted]]))
+    for s in samples[fitted:]:
+        learner.add(s.state, s.goal, s.cost)
+    return learner, output_bounds(cfg.experiment, robot)
+
+
+def sweep_states(dim: int, n: int = POINTS) -> np.ndarray:
+    """States (n, 6): the launch box's centre with dimension ``dim`` from its low to its high bound."""
+    states = np.tile((LAUNCH_LOW + LAUNCH_HIGH) / 2, (n, 1))
+    states[:, dim] = np.linspace(LAUNCH_LOW[dim], LAUNCH_HIGH[dim], n)
+    return states
+
+
+def paddle_at_goal(scene: Scene, q: np.ndarray, q_var: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Paddle centre (3,) [m] at joints ``q`` (6,) and its standard deviation (3,) [m] for independent joint
+    variances ``q_var`` (6,) [rad²], through the site's positional Jacobian."""
+    scene.pose(q)
+    jac = scene.site_jacobian(PADDLE_SITE)
+    return scene.site(PADDLE_SITE), np.sqrt((jac**2) @ np.asarray(q_var, dtype=float))
+
+
+def ball_at(state: np.ndarray, t: float) -> np.ndarray:
+    """The ball's centre (3,) [m] ``t`` s after launching from ``state`` (6,) (tracker's model, with bounce)."""
+    _, states = predict_path(state, t, table=TABLE)
+    return states[-1, :3]
+
+
+def policy_sweep(learner, bounds: np.ndarray, scene: Scene, dim: int, n: int = POINTS) -> dict[str, np.ndarray]:
+    """For the swept states (n, 6): ``value`` (n,), ``paddle`` (n, 3) [m], ``paddle_std`` (n, 3) [m], ``ball``
+    (n, 3) [m] and ``t_hit`` (n,) [s]."""
+    states = sweep_states(dim, n)
+    mean, var = learner.predict(states, return_var=True)
+    goals = np.clip(mean, bounds[:, 0], bounds[:, 1])
+    paddle, std = zip(*(paddle_at_goal(scene, g[:6], v[:6]) for g, v in zip(goals, var)))
+    ball = [ball_at(s, g[12]) for s, g in zip(states, goals)]
+    return {"value": states[:, dim], "paddle": np.array(paddle), "paddle_std": np.array(std),
+            "ball": np.array(ball), "t_hit": goals[:, 12]}
+
+
+def draw(readers: list[LogReader]) -> Figure:
+    reader = readers[0]
+    learner, bounds = final_policy(reader)
+    scene = Scene.from_config(reader.config())
+    fig, axes = plt.subplots(3, len(SWEPT), figsize=(4.2 * len(SWEPT), 7.5), sharex="col", squeeze=False)
+    for col, (dim, label) in enumerate(SWEPT):
+        sweep = policy_sweep(learner, bounds, scene, dim)
+        v = sweep["value"]
+        for row, axis in enumerate("xyz"):
+            ax = axes[row, col]
+            p, s = sweep["paddle"][:, row], sweep["paddle_std"][:, row]
+            ax.fill_between(v, p - 2 * s, p + 2 * s, color="tab:blue", alpha=0.2, lw=0, label="paddle ± 2σ")
+            ax.plot(v, p, color="tab:blue", label="paddle at the hit (FK of the policy's q)")
+            ax.plot(v, sweep["ball"][:, row], "--", color="tab:orange", label="ball at the policy's t_hit")
+            ax.grid(alpha=0.3)
+            if col == 0:
+                ax.set_ylabel(f"{axis} [m]")
+        axes[-1, col].set_xlabel(label + " (others at the box's centre)")
+    axes[0, 0].legend(frameon=False, fontsize=7, loc="best")
+    n = len(reader.read("/learner/sample"))
+    cfg = reader.config()
+    fig.suptitle(f"The learned policy in Cartesian space — {reader.experiment} run, λ = {cfg['learner']['lam']:g}, "
+                 f"seed {reader.seed}, final CrKR policy from {n} samples", fontsize=10)
+    fig.tight_layout()
+    return fig

@@ -142,13 +142,18 @@ class Camera:
     height, width : int
         Image size [px].
     view : View
+    shadows : bool
+        Shadows and reflections (five times the cost of a frame on a CPU; off for long streams).
     """
 
-    def __init__(self, scene: Scene, height: int = 360, width: int = 480, view: View = SIDE) -> None:
+    def __init__(self, scene: Scene, height: int = 360, width: int = 480, view: View = SIDE,
+                 shadows: bool = True) -> None:
         self.scene = scene
         self.view = view
         self._renderer = renderer(scene.model, height, width)
         self._camera = view.camera()
+        for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
+            self._renderer.scene.flags[flag] = shadows
 
     def render(self, path: np.ndarray | None = None, upto: int | None = None) -> np.ndarray:
         """The current pose as an RGB image (height, width, 3) uint8; ``path`` (K, 3) [m] is drawn as a tube,

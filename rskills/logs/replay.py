@@ -8,12 +8,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import rerun as rr
 
 from .reader import LogReader
-from .rerun_view import RerunView
+from .rerun_view import ArmSolids, RerunView, TrialClock
 
 LOG_NAME = "log.mcap"
 
@@ -34,8 +35,11 @@ def resolve_log(run: str | Path) -> Path:
     return run
 
 
-def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
+def replay(mcap_path: str | Path, save: Path | None = None, arm: ArmSolids | None = None,
+           extra: Callable[[RerunView, LogReader], None] | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
+
+    A run with ``/trials`` gets the trial timelines (:class:`~rskills.logs.rerun_view.TrialClock`).
 
     Parameters
     ----------
@@ -43,6 +47,10 @@ def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
         Run directory or ``.mcap`` file.
     save : Path, optional
         Write a ``.rrd`` file here instead of spawning a viewer.
+    arm : ArmSolids, optional
+        Draws the arm from its executed joints (the caller knows its geometry; e.g. :mod:`rskills.figures.replay`).
+    extra : callable, optional
+        ``extra(view, log)`` logs more (e.g. rendered camera frames) after the records, before the blueprint.
 
     Returns
     -------
@@ -57,10 +65,13 @@ def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
         rec.save(save)
     else:
         rec.spawn()
-    view = RerunView(rec)
+    clock = TrialClock.from_trials(log.trials()) if "/trials" in log.topics() else None
+    view = RerunView(rec, clock=clock, arm=arm)
     records = [r for topic in log.topics() for r in log.read(topic)]
     for record in sorted(records, key=lambda r: r.time):
         view.log(record)
+    if extra is not None:
+        extra(view, log)
     view.send_blueprint()
     rec.flush()
     rec.disconnect()

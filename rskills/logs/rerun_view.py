@@ -3,8 +3,9 @@
 Entity paths (``<topic>`` is the MCAP topic without its leading ``/``, and without
 its first component if that equals the root, so ``/trials`` logs under ``trials/``):
 
-- trajectory: ``trajectories/<topic>/<label>/{angle,velocity,acceleration}/j<k>`` — ``rr.Scalars`` sent
-  with ``rr.send_columns`` on timeline ``time`` = record time + ``t`` (s)
+- trajectory: ``trajectories/<topic>/<label>/{angle,velocity,acceleration}`` — ``rr.Scalars`` of D series (one
+  per joint, named ``j<k> <kind>`` in the legend), sent with ``rr.send_columns`` on timeline ``time`` = record
+  time + ``t`` (s)
 - ball_truth, measurement: ``world/<topic>`` — ``rr.Points3D``
 - estimate: ``world/<topic>`` (mean position, Points3D), ``world/<topic>/covariance`` (2σ position
   ellipsoid, Ellipsoids3D), ``world/<topic>/prediction`` (predicted path, LineStrips3D)
@@ -12,18 +13,31 @@ its first component if that equals the root, so ``/trials`` logs under ``trials/
   hold such a key, else ``time``
 - trial: ``trials/<topic>/<name>`` — Scalars on timeline ``trial`` (the trial index)
 - learner_sample: ``learner/<topic>/cost``; learner_query: ``learner/<topic>/{mean,variance}/g<k>``
-- arrays: ``arrays/<topic>/<name>`` — ``rr.Tensor`` (int and float arrays only); arrays records holding
-  ``t`` (K,) and ``position`` (K, 3) (e.g. the paddle centre of ``rskills.sim.trial``) are also a 3D track:
+- arrays: ``arrays/<topic>/<name>`` — ``rr.Tensor`` (int and float arrays only) unless the record is drawn in
+  3D instead: arrays records holding ``t`` (K,) and ``position`` (K, 3) (e.g. the paddle centre of
+  ``rskills.sim.trial``; the ball's, green, if ``attrs["kind"]`` is ``ball_truth``) are a 3D track:
   ``world/<topic>`` — ``rr.Points3D`` per sample on timeline ``time`` = record time + ``t``, and
   ``world/<topic>/path`` — ``rr.LineStrips3D`` of the whole track at the record time
 - scene: once the records include ball data (truth, or a 3D track) and an executed trajectory of a 6-DOF arm
   (a table-tennis trial), the table and the net of ``rskills.sim.world`` as static ``rr.Boxes3D`` at
   ``world/scene/{table,net}``
 
-Timeline ``time`` is a duration in seconds of simulated time.
+Timeline ``time`` is a duration in seconds of simulated time. Given a :class:`TrialClock` (the replay builds one
+from ``/trials``), every record of a trial also gets timelines ``trial`` (sequence: its index) and ``throw_time``
+(duration since that trial's throw), and per-epoch metrics are placed at the end of their epoch's last trial on
+``time`` (and at its index on ``trial``). For a striker run the joint panels then show a window of
+:data:`SWING_WINDOW` around the time cursor, one swing at a time, with the planned swing's end (the hit) marked
+(``trajectories/<planned topic>/hit/{angle,velocity,acceleration}``).
+
+What the logs cannot draw by themselves is given by the caller (this layer knows no MJCF): ``arm`` turns executed
+joints into solids (:class:`Solids`, logged at ``world/<topic>/solids/<kind>``), and :meth:`RerunView.log_images`
+adds an image stream (e.g. a rendered camera) beside the 3D view.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import rerun as rr
@@ -48,6 +62,82 @@ COLORS = {"arm": (120, 120, 140), "ball_truth": (40, 200, 40), "measurement": (2
 BALL_RADIUS = 0.02  # m
 TRACK_RADIUS = 0.01  # m, points of a 3D track (e.g. the paddle centre)
 ARM_DOFS = 6  # an executed trajectory with this many joints is the table-tennis arm's
+SWING_WINDOW = 2.0
+"""Half-width [s] of the joint panels' window around the time cursor when the run has trials."""
+SOLID_RATE = 30.0
+"""Poses per second [Hz] of the arm's solids (thinned from the executed trajectory)."""
+HIT_COLOR = (230, 30, 30)
+JOINT_COLORS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75))
+"""One colour per joint (matplotlib's tab10); a planned trajectory draws it lighter and thinner."""
+MATCH = 1e-6
+"""Tolerance [s] when placing a record in its trial by record time."""
+
+
+@dataclass(frozen=True)
+class TrialClock:
+    """Where each trial starts in record time, to give its records the ``trial`` and ``throw_time`` timelines.
+
+    Attributes
+    ----------
+    starts : (N,) array
+        Record times [s] of the trials' throws, increasing.
+    indices : (N,) int array
+        Their trial indices.
+    epochs : (N,) int array or None
+        Their epochs (``outcome["epoch"]``), if the trials have one.
+    """
+
+    starts: np.ndarray
+    indices: np.ndarray
+    epochs: np.ndarray | None = None
+
+    @classmethod
+    def from_trials(cls, trials: Sequence[Trial]) -> TrialClock | None:
+        """The clock of ``trials`` (``/trials`` records, one per trial at its start); None if there are none."""
+        if not trials:
+            return None
+        order = sorted(trials, key=lambda r: r.time)
+        epochs = [r.outcome.get("epoch") for r in order]
+        return cls(np.array([r.time for r in order], dtype=float), np.array([r.index for r in order], dtype=int),
+                   np.array(epochs, dtype=int) if all(isinstance(e, int) for e in epochs) else None)
+
+    def locate(self, time: float) -> tuple[int, float] | None:
+        """``(index, start)`` of the trial a record at ``time`` [s] belongs to (the last throw at or before it)."""
+        k = int(np.searchsorted(self.starts, time + MATCH, side="right")) - 1
+        return None if k < 0 else (int(self.indices[k]), float(self.starts[k]))
+
+    def epoch_end(self, epoch: int) -> tuple[int, float] | None:
+        """``(index, start)`` of the last trial of ``epoch``; None if unknown."""
+        if self.epochs is None or not np.any(self.epochs == epoch):
+            return None
+        k = int(np.flatnonzero(self.epochs == epoch)[-1])
+        return int(self.indices[k]), float(self.starts[k])
+
+
+@dataclass(frozen=True)
+class Solids:
+    """G solids of one kind posed at K instants (e.g. an arm's links from its MJCF, posed by logged joints).
+
+    Attributes
+    ----------
+    kind : {"capsule", "cylinder"}
+        Capsules start at their translation and extend ``length`` along their local ``+z``; cylinders are centred.
+    lengths, radii : (G,) arrays [m]
+    colors : (G, 3) uint8 array
+    translations : (K, G, 3) array [m]
+    quaternions : (K, G, 4) array (x, y, z, w)
+    """
+
+    kind: str
+    lengths: np.ndarray
+    radii: np.ndarray
+    colors: np.ndarray
+    translations: np.ndarray
+    quaternions: np.ndarray
+
+
+ArmSolids = Callable[[np.ndarray], list[Solids]]
+"""``arm(q)``: the arm's solids at joints ``q`` (K, D) [rad]."""
 
 
 def scene_boxes() -> dict[str, tuple[np.ndarray, np.ndarray]]:
@@ -104,32 +194,75 @@ class RerunView:
     ----------
     recording : rr.RecordingStream
         Where to log.
+    clock : TrialClock, optional
+        The run's trials (module docstring); without it every record is on ``time`` only (the live view).
+    arm : ArmSolids, optional
+        Draws the arm as solids from each executed 6-DOF trajectory (thinned to :data:`SOLID_RATE`).
     """
 
-    def __init__(self, recording: rr.RecordingStream) -> None:
+    def __init__(self, recording: rr.RecordingStream, clock: TrialClock | None = None,
+                 arm: ArmSolids | None = None) -> None:
         self.recording = recording
+        self.clock = clock
+        self.arm = arm
         self.trajectory_bases: list[str] = []
+        self.hit_bases: list[str] = []
+        self.styled: set[str] = set()  # entities whose series style was logged
         self.types: set[str] = set()
+        self.metric_paths: dict[str, list[str]] = {"rates": [], "counts": [], "other": []}
+        self.images: list[tuple[str, str]] = []  # (entity path, view name)
         self.arm_executed = False  # an executed 6-DOF trajectory was seen
         self.scene_logged = False
 
+    # ----------------------------------------------------------------- timelines
+    def _trial_of(self, record: Record) -> tuple[int, float] | None:
+        if self.clock is None or isinstance(record, Metrics) or (isinstance(record, Trial) and
+                                                                 record.topic == "/trials"):
+            return None
+        return self.clock.locate(record.time)
+
+    def _set_times(self, time: float, trial: tuple[int, float] | None) -> None:
+        """Set ``time`` (and, for a record of a trial, ``trial`` and ``throw_time``) for the next rr.log calls."""
+        rec = self.recording
+        rec.reset_time()
+        rec.set_time("time", duration=time)
+        if trial is not None:
+            rec.set_time("trial", sequence=trial[0])
+            rec.set_time("throw_time", duration=time - trial[1])
+
+    def _columns(self, time: float, t: np.ndarray, trial: tuple[int, float] | None) -> list[rr.TimeColumn]:
+        """Time columns for samples at ``time + t`` (K,) [s]."""
+        t = np.asarray(t, dtype=np.float64)
+        columns = [rr.TimeColumn("time", duration=time + t)]
+        if trial is not None:
+            columns += [rr.TimeColumn("trial", sequence=np.full(len(t), trial[0], dtype=np.int64)),
+                        rr.TimeColumn("throw_time", duration=time - trial[1] + t)]
+        return columns
+
+    # ----------------------------------------------------------------- records
     def log(self, record: Record) -> bool:
         """Log one record. Returns True if the blueprint should be re-sent (new kind of content)."""
         changed = record.TYPE not in self.types
         self.types.add(record.TYPE)
         topic = record.topic
+        trial = self._trial_of(record)
         if isinstance(record, Trajectory):
             base = under("trajectories", topic, record.label)
             if base not in self.trajectory_bases:
                 self.trajectory_bases.append(base)
                 changed = True
-            self._trajectory(base, record)
-            if record.kind == "executed" and record.q.ndim == 2 and record.q.shape[1] == ARM_DOFS:
+            self._trajectory(base, record, trial)
+            arm = record.q.ndim == 2 and record.q.shape[1] == ARM_DOFS
+            if arm and record.kind == "planned" and len(record.t):
+                changed = self._hit(under("trajectories", topic, "hit"), record, trial) or changed
+            if record.kind == "executed" and arm:
                 self.arm_executed = True
                 self._scene()
+                if self.arm is not None:
+                    self._solids(under("world", topic, "solids"), record, trial)
             return changed
         rec = self.recording
-        rec.set_time("time", duration=record.time)
+        self._set_times(record.time, trial)
         if isinstance(record, BallTruth | Measurement):
             rec.log(under("world", topic), rr.Points3D([record.position], radii=BALL_RADIUS,
                                                         colors=[COLORS[record.TYPE]]))
@@ -138,7 +271,7 @@ class RerunView:
         elif isinstance(record, Estimate):
             self._estimate(under("world", topic), record)
         elif isinstance(record, Metrics):
-            self._scalars(under("metrics", topic), record.values, record.time)
+            changed = self._metrics(under("metrics", topic), record) or changed
         elif isinstance(record, Trial):
             rec.set_time("trial", sequence=record.index)
             self._scalars(under("trials", topic), record.outcome, None)
@@ -149,16 +282,28 @@ class RerunView:
                 for k, v in enumerate(np.ravel(values)):
                     rec.log(under("learner", topic, name, f"g{k}"), rr.Scalars(float(v)))
         elif isinstance(record, Arrays):
-            for name, a in record.arrays.items():
-                if a.ndim >= 1 and a.dtype.kind in "iuf":
-                    rec.log(under("arrays", topic, name), rr.Tensor(a))
-            if self._polylines(under("world", topic), record):
+            if self._polylines(under("world", topic), record, trial):
                 self._scene()
-            elif self._track(under("world", topic), record):
+            elif self._track(under("world", topic), record, trial):
                 changed = changed or "track" not in self.types
                 self.types.add("track")
                 self._scene()
+            else:  # arrays the 3D view does not draw
+                self._set_times(record.time, trial)
+                for name, a in record.arrays.items():
+                    if a.ndim >= 1 and a.dtype.kind in "iuf":
+                        rec.log(under("arrays", topic, name), rr.Tensor(a))
         return changed
+
+    def log_images(self, path: str, times: np.ndarray, frames: Sequence[np.ndarray], name: str = "camera",
+                   jpeg_quality: int = 85) -> None:
+        """An image stream at ``path``: RGB ``frames`` (H, W, 3) uint8 at record times ``times`` (N,) [s] (with
+        the trial timelines if a clock is known), JPEG-compressed; shown in a 2D view called ``name``."""
+        for t, frame in zip(times, frames):
+            self._set_times(float(t), None if self.clock is None else self.clock.locate(float(t)))
+            self.recording.log(path, rr.Image(frame).compress(jpeg_quality=jpeg_quality))
+        if (path, name) not in self.images:
+            self.images.append((path, name))
 
     def _scene(self) -> None:
         """Log the table and the net (static) once ball data and an executed 6-DOF trajectory were seen."""
@@ -169,42 +314,87 @@ class RerunView:
             self.recording.log(child("world", "scene", name), rr.Boxes3D(
                 centers=[centre], half_sizes=[half], colors=[COLORS[name]], fill_mode="solid"), static=True)
 
-    def _polylines(self, path: str, record: Arrays) -> bool:
+    def _polylines(self, path: str, record: Arrays, trial) -> bool:
         """A moving polyline (``t`` (K,), ``points`` (K, P, 3)), e.g. the arm: a line strip per time; True if logged."""
         t, points = record.arrays.get("t"), record.arrays.get("points")
         if t is None or points is None or points.ndim != 3 or points.shape[0] != len(t) or points.shape[2] != 3:
             return False
         for tk, strip in zip(t, points):
-            self.recording.set_time("time", duration=record.time + float(tk))
+            self._set_times(record.time + float(tk), trial)
             self.recording.log(path, rr.LineStrips3D([strip], colors=[COLORS["arm"]], radii=0.01))
         self.types.add("track")
         return True
 
-    def _track(self, path: str, record: Arrays) -> bool:
+    def _track(self, path: str, record: Arrays, trial) -> bool:
         """A 3D track (``t`` (K,), ``position`` (K, 3)): points over time and the whole path. True if logged."""
         t, position = record.arrays.get("t"), record.arrays.get("position")
         if t is None or position is None or t.ndim != 1 or position.shape != (len(t), 3) or not len(t) \
                 or t.dtype.kind not in "iuf" or position.dtype.kind not in "iuf":
             return False
-        times = rr.TimeColumn("time", duration=record.time + t.astype(np.float64))
-        rr.send_columns(path, indexes=[times],
+        colour = COLORS["ball_truth"] if record.attrs.get("kind") == "ball_truth" else COLORS["track"]
+        radius = BALL_RADIUS if record.attrs.get("kind") == "ball_truth" else TRACK_RADIUS
+        rr.send_columns(path, indexes=self._columns(record.time, t, trial),
                         columns=rr.Points3D.columns(
-                            positions=position.astype(np.float64), radii=np.full(len(t), TRACK_RADIUS),
-                            colors=np.tile(COLORS["track"], (len(t), 1))).partition(np.ones(len(t), dtype=np.int32)),
+                            positions=position.astype(np.float64), radii=np.full(len(t), radius),
+                            colors=np.tile(colour, (len(t), 1))).partition(np.ones(len(t), dtype=np.int32)),
                         recording=self.recording)
-        self.recording.log(child(path, "path"), rr.LineStrips3D([position], colors=[COLORS["track"]]))
+        self._set_times(record.time, trial)
+        self.recording.log(child(path, "path"), rr.LineStrips3D([position], colors=[colour]))
         return True
 
-    def _trajectory(self, base: str, traj: Trajectory) -> None:
-        times = rr.TimeColumn("time", duration=traj.time + np.asarray(traj.t, dtype=np.float64))
+    def _trajectory(self, base: str, traj: Trajectory, trial) -> None:
+        """Each derivative as one entity of D series (``j0`` … named in the legend), one row per sample."""
+        times = self._columns(traj.time, traj.t, trial)
         for name, attr, _unit in DERIVATIVES:
             values = getattr(traj, attr)
             if values is None:
                 continue
-            for k in range(values.shape[1]):
-                rr.send_columns(child(base, name, f"j{k}"), indexes=[times],
-                                columns=rr.Scalars.columns(scalars=values[:, k].astype(np.float64)),
-                                recording=self.recording)
+            path = child(base, name)
+            if path not in self.styled:
+                self.styled.add(path)
+                planned = traj.kind != "executed"
+                colors = [JOINT_COLORS[k % len(JOINT_COLORS)] for k in range(values.shape[1])]
+                self.recording.log(path, rr.SeriesLines(
+                    colors=[tuple(int(c + (255 - c) * 0.45) for c in rgb) for rgb in colors] if planned else colors,
+                    widths=[1.0 if planned else 2.0] * values.shape[1],
+                    names=[f"j{k} {traj.kind}" for k in range(values.shape[1])]), static=True)
+            rr.send_columns(path, indexes=times,
+                            columns=rr.Scalars.columns(scalars=values.astype(np.float64)),
+                            recording=self.recording)
+
+    def _hit(self, base: str, traj: Trajectory, trial) -> bool:
+        """Mark the planned swing's end (the hit) on every joint panel; True if the marker entities are new."""
+        self._set_times(traj.time + float(traj.t[-1]), trial)
+        new = base not in self.hit_bases
+        for name, attr, _unit in DERIVATIVES:
+            values = getattr(traj, attr)
+            if values is None:
+                continue
+            path = child(base, name)
+            if new:
+                self.recording.log(path, rr.SeriesPoints(
+                    markers=["cross"] * values.shape[1], marker_sizes=[6.0] * values.shape[1],
+                    colors=[HIT_COLOR] * values.shape[1], names=[f"j{k} hit" for k in range(values.shape[1])]),
+                    static=True)
+            self.recording.log(path, rr.Scalars(values[-1].astype(np.float64)))
+        if new:
+            self.hit_bases.append(base)
+        return new
+
+    def _solids(self, root: str, traj: Trajectory, trial) -> None:
+        """The arm's solids from its executed joints, at most :data:`SOLID_RATE` poses a second."""
+        t = np.asarray(traj.t, dtype=np.float64)
+        keep = np.flatnonzero(np.diff(np.floor(t * SOLID_RATE), prepend=-1.0) > 0)
+        for solids in self.arm(np.asarray(traj.q, dtype=np.float64)[keep]):
+            k, g = solids.translations.shape[:2]
+            archetype = rr.Capsules3D if solids.kind == "capsule" else rr.Cylinders3D
+            where = {"translations" if solids.kind == "capsule" else "centers": solids.translations.reshape(-1, 3)}
+            columns = archetype.columns(lengths=np.tile(solids.lengths, k), radii=np.tile(solids.radii, k),
+                                        quaternions=solids.quaternions.reshape(-1, 4),
+                                        colors=np.tile(solids.colors, (k, 1)), **where)
+            rr.send_columns(child(root, solids.kind), indexes=self._columns(traj.time, t[keep], trial),
+                            columns=columns.partition(np.full(k, g, dtype=np.int32)), recording=self.recording)
+        self.types.add("solids")
 
     def _estimate(self, path: str, est: Estimate) -> None:
         rec = self.recording
@@ -216,6 +406,28 @@ class RerunView:
         if est.predictions is not None and len(est.predictions) > 1:
             rec.log(child(path, "prediction"), rr.LineStrips3D([est.predictions], colors=[COLORS["estimate"]]))
 
+    def _metrics(self, root: str, record: Metrics) -> bool:
+        """Per-epoch metrics at their epoch's last trial (if known); each name sorted into rates (names ending in
+        ``_rate``, 0–1), counts (integers) or other. True if a new metric appeared."""
+        values = record.values
+        epoch = values.get("epoch")
+        end = None
+        if self.clock is not None and isinstance(epoch, int) and not isinstance(epoch, bool):
+            end = self.clock.epoch_end(epoch)
+        if end is not None:
+            self._set_times(end[1], end)
+        self._scalars(root, values, record.time)
+        changed = False
+        for name, v in values.items():
+            if np.ndim(v) or name in ("epoch", "trial"):
+                continue
+            group = "rates" if name.endswith("_rate") else "counts" if isinstance(v, int) else "other"
+            path = child(root, name)
+            if path not in self.metric_paths[group]:
+                self.metric_paths[group].append(path)
+                changed = True
+        return changed
+
     def _scalars(self, root: str, values: dict, time: float | None) -> None:
         if time is not None:
             for key in ("epoch", "trial"):
@@ -225,28 +437,58 @@ class RerunView:
             if np.ndim(v) == 0 and name not in ("epoch", "trial"):
                 self.recording.log(child(root, name), rr.Scalars(float(v)))
 
+    # ----------------------------------------------------------------- blueprint
+    def _joint_views(self) -> list:
+        """Angle, velocity and acceleration panels: every trajectory and hit marker, one swing at a time (a window
+        of ±:data:`SWING_WINDOW` around the time cursor) when the run has trials."""
+        window = axis = None
+        if self.clock is not None:
+            start = rrb.TimeRangeBoundary.cursor_relative(seconds=-SWING_WINDOW)
+            end = rrb.TimeRangeBoundary.cursor_relative(seconds=SWING_WINDOW)
+            window = rrb.VisibleTimeRange("time", start=start, end=end)
+            axis = rrb.TimeAxis(view_range=rrb.TimeRange(start=start, end=end))
+        return [rrb.TimeSeriesView(name=f"{name} [{unit}]", origin="trajectories",
+                                   contents=[f"+ {b}/{name}" for b in self.trajectory_bases + self.hit_bases],
+                                   time_ranges=window, axis_x=axis)
+                for name, _attr, unit in DERIVATIVES]
+
     def blueprint(self) -> rrb.Blueprint:
-        """Three time-series views (angle, velocity, acceleration) for trajectories, a 3D view if ball data
-        were logged, and a learning-curve view if metrics or trials were logged."""
+        """Joint panels for trajectories; a 3D view if ball data were logged, beside any image stream; per-epoch
+        rates on 0–1; counts, other metrics and learner samples' costs in tabs of their own."""
         views: list = []
         if self.trajectory_bases:
-            views.append(rrb.Vertical(*[
-                rrb.TimeSeriesView(name=f"{name} [{unit}]", origin="trajectories",
-                                   contents=[f"+ {b}/{name}/**" for b in self.trajectory_bases])
-                for name, _attr, unit in DERIVATIVES]))
+            views.append(rrb.Vertical(*self._joint_views()))
         side: list = []
-        if self.types & {"ball_truth", "measurement", "estimate", "track"}:
-            side.append(rrb.Spatial3DView(name="ball", origin="world"))
-        if self.types & {"metrics", "trial"}:
-            side.append(rrb.TimeSeriesView(name="learning curve", origin="/",
-                                           contents=["+ metrics/**", "+ trials/**"]))
+        shares: list[float] = []
+        spatial: list = []
+        if self.types & {"ball_truth", "measurement", "estimate", "track", "solids"}:
+            spatial.append(rrb.Spatial3DView(name="world", origin="world"))
+        spatial += [rrb.Spatial2DView(name=name, origin=path) for path, name in self.images]
+        if spatial:
+            side.append(rrb.Horizontal(*spatial, column_shares=[3, 2][:len(spatial)] if len(spatial) == 2 else None)
+                        if len(spatial) > 1 else spatial[0])
+            shares.append(3.0)
+        paths = self.metric_paths
+        if paths["rates"]:
+            side.append(rrb.TimeSeriesView(name="learning curve (rates per epoch)", origin="/",
+                                           contents=[f"+ {p}" for p in paths["rates"]],
+                                           axis_y=rrb.ScalarAxis(range=(0.0, 1.0), zoom_lock=True)))
+            shares.append(2.0)
+        tabs = [rrb.TimeSeriesView(name=title, origin="/", contents=[f"+ {p}" for p in paths[group]])
+                for group, title in (("counts", "counts"), ("other", "metrics")) if paths[group]]
         if "learner_sample" in self.types or "learner_query" in self.types:
-            side.append(rrb.TimeSeriesView(name="learner", origin="learner"))
+            tabs.append(rrb.TimeSeriesView(name="learner", origin="learner"))
+        if tabs:
+            side.append(rrb.Tabs(*tabs) if len(tabs) > 1 else tabs[0])
+            shares.append(1.5)
         if side:
-            views.append(rrb.Vertical(*side))
+            views.append(rrb.Vertical(*side, row_shares=shares) if len(side) > 1 else side[0])
         if not views:
             return rrb.Blueprint(auto_views=True)
-        return rrb.Blueprint(rrb.Horizontal(*views), collapse_panels=False)
+        layout = rrb.Horizontal(*views, column_shares=[2, 3] if len(views) == 2 else None)
+        panels = [rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
+                  rrb.TimePanel(state="collapsed", timeline="time")]
+        return rrb.Blueprint(layout, *panels)
 
     def send_blueprint(self) -> None:
         """Send the current blueprint to the recording."""

@@ -11,9 +11,9 @@ from rskills.logs.replay import main, replay
 from rskills.logs.rerun_view import covariance_ellipsoid, rotation_to_quaternion
 
 EXPECTED = {
-    "/trajectories/swing/planned/QP/angle/j0", "/trajectories/swing/planned/QP/velocity/j6",
-    "/trajectories/swing/planned/QP/acceleration/j3", "/trajectories/swing/demo/demo/angle/j0",
-    "/trajectories/swing/planned_1d/DMP/angle/j0", "/world/ball/truth", "/world/ball/measurement",
+    "/trajectories/swing/planned/QP/angle", "/trajectories/swing/planned/QP/velocity",
+    "/trajectories/swing/planned/QP/acceleration", "/trajectories/swing/demo/demo/angle",
+    "/trajectories/swing/planned_1d/DMP/angle", "/world/ball/truth", "/world/ball/measurement",
     "/world/ball/estimate", "/world/ball/estimate/covariance", "/world/ball/estimate/prediction",
     "/metrics/eval/success_rate", "/trials/cost", "/learner/sample/cost", "/learner/query/mean/g0",
 }
@@ -51,7 +51,7 @@ def test_recorder_streams_to_rrd_file(tmp_path):
         rec.trajectory("/swing", np.linspace(0, 1, 5), np.zeros((5, 2)), kind="planned", label="QP")
         rec.ball_truth(0.0, np.zeros(3), np.ones(3))
     assert rec.rrd_path == path.with_suffix(".rrd")
-    assert {"/trajectories/swing/QP/angle/j1", "/world/ball/truth"} <= _entity_paths(rec.rrd_path)
+    assert {"/trajectories/swing/QP/angle", "/world/ball/truth"} <= _entity_paths(rec.rrd_path)
 
 
 def test_covariance_ellipsoid_matches_eigen_decomposition():

@@ -1,0 +1,129 @@
+"""A replay made for looking: :func:`rskills.logs.replay.replay` with what only the run's MJCF can draw.
+
+``python -m rskills.figures replay RUN [--save out.rrd] [--camera-trials N]`` (``make replay``). On top of the log's
+records (:mod:`rskills.logs.rerun_view`: trial timelines, joint panels one swing at a time, learning curves), a
+striker run's replay gets
+
+- the arm as solids: the capsules and cylinders of its MJCF (rebuilt from the log's config,
+  :mod:`rskills.figures.scene`), posed by the logged executed joints (forward kinematics, nothing simulated);
+- a camera stream ``camera/mujoco``: MuJoCo's rendering of the last ``N`` recorded trials (and the one Fig. 1
+  shows), frame by frame at :data:`CAMERA_FPS` of simulated time, beside the 3D view.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
+from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
+from rskills.logs import LogReader
+from rskills.logs.replay import replay as replay_log
+from rskills.logs.replay import resolve_log
+from rskills.logs.rerun_view import RerunView, Solids
+
+CAMERA_FPS = 30.0
+"""Camera frames per second of simulated time."""
+CAMERA_SIZE = (240, 320)
+"""Height and width [px] of a camera frame."""
+CAMERA_TRIALS = 6
+"""Recorded trials rendered into the camera stream by default (the last ones, and the one Fig. 1 shows)."""
+
+
+def arm_solids(scene: Scene):
+    """``arm(q)``: the capsules and cylinders of the arm's MJCF geoms (bodies ``scene.robot.names.bodies`` and the
+    hand's) at joints ``q`` (K, 6) [rad]. Other geom types (the Jaco's meshes) are not drawn."""
+    model = scene.model
+    bodies = {model.body(name).id for name in scene.robot.names.bodies}
+    arm_root = model.body(scene.robot.names.bodies[0]).id
+    for b in range(model.nbody):  # the chain's descendants too (the hand, the paddle)
+        parent = b
+        while parent not in (0, arm_root) and parent not in bodies:
+            parent = int(model.body_parentid[parent])
+        if parent in bodies:
+            bodies.add(b)
+    kinds = {int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule", int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder"}
+    geoms = {kind: [g for g in range(model.ngeom) if int(model.geom_type[g]) == code
+                    and int(model.geom_bodyid[g]) in bodies] for code, kind in kinds.items()}
+
+    def solids(q: np.ndarray) -> list[Solids]:
+        out = []
+        for kind, ids in geoms.items():
+            if not ids:
+                continue
+            half = model.geom_size[ids, 1]
+            poses = np.empty((len(q), len(ids), 3))
+            quats = np.empty((len(q), len(ids), 4))
+            for k, qk in enumerate(q):
+                scene.pose(qk)
+                for j, g in enumerate(ids):
+                    xmat = scene.data.geom_xmat[g].reshape(3, 3)
+                    quat = np.empty(4)
+                    mujoco.mju_mat2Quat(quat, scene.data.geom_xmat[g])
+                    quats[k, j] = (*quat[1:], quat[0])
+                    # a Rerun capsule starts at its translation; MuJoCo's is centred on the geom
+                    poses[k, j] = scene.data.geom_xpos[g] - (xmat[:, 2] * half[j] if kind == "capsule" else 0.0)
+            out.append(Solids(kind, 2 * half, model.geom_size[ids, 0],
+                              np.round(255 * model.geom_rgba[ids, :3]).astype(np.uint8), poses, quats))
+        return out
+
+    return solids
+
+
+def camera_trials(reader: LogReader, n: int = CAMERA_TRIALS) -> list[int]:
+    """The last ``n`` recorded trials and the one Fig. 1 shows, in order."""
+    recorded = recorded_indices(reader)
+    chosen = set(recorded[-n:]) if n > 0 else set()
+    try:
+        chosen.add(pick_trial(reader))
+    except LookupError:
+        pass
+    return sorted(chosen)
+
+
+def camera_stream(scene: Scene, trials: list[int], size: tuple[int, int] = CAMERA_SIZE, fps: float = CAMERA_FPS):
+    """``extra(view, log)`` for :func:`rskills.logs.replay.replay`: renders ``trials`` into ``camera/mujoco``."""
+
+    def extra(view: RerunView, log: LogReader) -> None:
+        with Camera(scene, *size, shadows=False) as camera:
+            for index in trials:
+                trial = recorded_trial(log, index)
+                times = np.arange(0.0, trial.duration + 1e-9, 1.0 / fps)
+                view.log_images("camera/mujoco", trial.time + times, trial_frames(scene, camera, trial, times),
+                                name="camera (MuJoCo)")
+
+    return extra
+
+
+def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS) -> Path | None:
+    """Replay ``run`` (directory or ``.mcap``) in Rerun with the arm's solids and the camera stream when it is a
+    striker run (its config names a simulated robot and it recorded trials); other runs replay as the log has them.
+    """
+    log = LogReader(resolve_log(run))
+    try:
+        scene = Scene.from_config(log.config())
+    except ValueError:  # not a run of the simulated arm (an imitation figure)
+        return replay_log(run, save)
+    trials = camera_trials(log, camera_trials_n)
+    return replay_log(run, save, arm=arm_solids(scene), extra=camera_stream(scene, trials) if trials else None)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rskills.figures replay", description=__doc__.splitlines()[0])
+    parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
+    parser.add_argument("--save", type=Path, default=None, help="write this .rrd file instead of a viewer")
+    parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS,
+                        help="recorded trials to render into the camera stream (the last ones)")
+    args = parser.parse_args(argv)
+    try:
+        out = replay(args.run, args.save, args.camera_trials)
+    except (FileNotFoundError, RenderError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    if out is not None:
+        print(f"wrote {out}")
+    return 0

@@ -1,0 +1,186 @@
+"""Screenshots of Rerun replays as a user sees them: Rerun's web viewer in headless Chromium.
+
+``python -m rskills.figures shots RRD OUT.png`` (``make replay-shots`` for fig4, fig11 and a striker run) serves the
+recording with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian package
+``chromium``; WebGL through SwiftShader on the CPU) with a fresh profile, waits until the viewer has drawn the
+recording (:func:`has_content` in the 3D view's region, and two shots alike), and saves a screenshot. Chromium is
+driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client).
+"""
+
+from __future__ import annotations
+
+import argparse
+import base64
+import io
+import json
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.request
+from contextlib import contextmanager
+from pathlib import Path
+from urllib.parse import quote
+
+import numpy as np
+
+CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
+                  "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
+                  "--disable-sync", "--no-first-run", "--hide-scrollbars")
+WINDOW = (1440, 900)
+"""Browser window [px], width and height."""
+VIEW_3D = (0.55, 0.08, 1.0, 0.55)
+"""Where the 3D view sits in a striker or tracking replay's layout: (left, top, right, bottom) as fractions."""
+TIMEOUT = 240.0
+"""Seconds to wait for the viewer to draw the recording."""
+
+
+def find_chromium() -> str:
+    """The Chromium executable.
+
+    Raises
+    ------
+    FileNotFoundError
+        If none is installed, naming the package.
+    """
+    for name in ("chromium", "chromium-browser", "google-chrome"):
+        path = shutil.which(name)
+        if path:
+            return path
+    raise FileNotFoundError("no Chromium found: install the Debian package `chromium` (apt-get install chromium)")
+
+
+def has_content(image: np.ndarray, region: tuple[float, float, float, float] = VIEW_3D,
+                fraction: float = 0.01) -> bool:
+    """Whether ``region`` (left, top, right, bottom fractions) of an RGB ``image`` (H, W, 3) uint8 shows a
+    drawing, not the loading screen: more than ``fraction`` of its pixels are coloured (max − min channel > 40;
+    the viewer's chrome and its loading screen are grey)."""
+    h, w = image.shape[:2]
+    left, top, right, bottom = region
+    crop = image[int(top * h):int(bottom * h), int(left * w):int(right * w), :3].astype(int)
+    coloured = crop.max(axis=2) - crop.min(axis=2) > 40
+    return bool(coloured.size and coloured.mean() > fraction)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_http(url: str, timeout: float) -> str:
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            with urllib.request.urlopen(url, timeout=2) as response:
+                return response.read().decode()
+        except OSError:
+            if time.monotonic() > deadline:
+                raise TimeoutError(f"nothing answered at {url} within {timeout:.0f} s") from None
+            time.sleep(0.3)
+
+
+@contextmanager
+def _process(args: list[str]):
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        yield proc
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+
+
+class _DevTools:
+    """A minimal DevTools-protocol client for one page."""
+
+    def __init__(self, ws_url: str) -> None:
+        from websockets.sync.client import connect
+
+        self.ws = connect(ws_url, max_size=None)
+        self.next_id = 0
+
+    def call(self, method: str, **params) -> dict:
+        self.next_id += 1
+        self.ws.send(json.dumps({"id": self.next_id, "method": method, "params": params}))
+        while True:
+            message = json.loads(self.ws.recv())
+            if message.get("id") == self.next_id:
+                if "error" in message:
+                    raise RuntimeError(f"DevTools {method}: {message['error']}")
+                return message.get("result", {})
+
+    def close(self) -> None:
+        self.ws.close()
+
+
+def _decode(png: bytes) -> np.ndarray:
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
+
+
+def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, timeout: float = TIMEOUT,
+               settle: float = 8.0) -> bool:
+    """Serve ``rrd``, load it in headless Chromium, save a screenshot to ``out`` (PNG, or JPEG by suffix).
+
+    Waits until :func:`has_content` holds in ``region`` (None: anywhere) and two shots ``settle`` s apart are
+    alike, or ``timeout`` s. Returns whether the content check held.
+    """
+    rerun = rerun or str(Path(sys.executable).with_name("rerun"))
+    web, grpc, debug = _free_port(), _free_port(), _free_port()
+    whole = (0.0, 0.0, 1.0, 1.0)
+    with tempfile.TemporaryDirectory(prefix="rskills-chromium-") as profile, \
+            _process([rerun, "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port", str(web), "--port",
+                      str(grpc), str(rrd)]), \
+            _process([find_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
+                      f"--remote-debugging-port={debug}", f"--window-size={WINDOW[0]},{WINDOW[1]}", "about:blank"]):
+        _wait_http(f"http://127.0.0.1:{web}/", 30)
+        pages = json.loads(_wait_http(f"http://127.0.0.1:{debug}/json", 30))
+        page = next(p for p in pages if p.get("type") == "page")
+        tools = _DevTools(page["webSocketDebuggerUrl"])
+        try:
+            tools.call("Emulation.setDeviceMetricsOverride", width=WINDOW[0], height=WINDOW[1],
+                       deviceScaleFactor=1, mobile=False)
+            source = quote(f"rerun+http://127.0.0.1:{grpc}/proxy", safe="")
+            tools.call("Page.navigate", url=f"http://127.0.0.1:{web}/?url={source}")
+            deadline = time.monotonic() + timeout
+            previous, ok = None, False
+            while True:
+                time.sleep(settle)
+                png = base64.b64decode(tools.call("Page.captureScreenshot", format="png")["data"])
+                image = _decode(png)
+                ok = has_content(image, region or whole)
+                if ok and previous is not None and np.mean(np.abs(image.astype(int) - previous)) < 1.0:
+                    break
+                previous = image.astype(int)
+                if time.monotonic() > deadline:
+                    break
+        finally:
+            tools.close()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    from PIL import Image
+
+    Image.fromarray(image).save(out, **({"quality": 85} if out.suffix.lower() in (".jpg", ".jpeg") else {}))
+    return ok
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rskills.figures shots", description=__doc__.splitlines()[0])
+    parser.add_argument("rrd", type=Path)
+    parser.add_argument("out", type=Path)
+    parser.add_argument("--anywhere", action="store_true", help="check for content anywhere, not in the 3D view's "
+                        "region (a replay without a 3D view)")
+    args = parser.parse_args(argv)
+    try:
+        ok = screenshot(args.rrd, args.out, region=None if args.anywhere else VIEW_3D)
+    except (FileNotFoundError, TimeoutError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    print(f"wrote {args.out}" + ("" if ok else " (WARNING: the viewer had drawn nothing there yet)"))
+    return 0 if ok else 1

@@ -1,0 +1,88 @@
+"""Fig. 1, trial videos, the policy figure and the replay's extras, from a real short striker run."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rskills.figures import FIGURES
+from rskills.figures import fig1, policy, video
+from rskills.figures.scene import Camera, Scene, trial_frames
+from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
+
+
+def test_a_recorded_trial_is_read_back_from_its_records(play_run):
+    trials = play_run.trials()
+    assert recorded_indices(play_run) == [r.index for r in trials if r.outcome["executed"]]
+    index = pick_trial(play_run)
+    chosen = next(r for r in trials if r.index == index)
+    assert chosen.outcome["test"] and chosen.outcome["success"] and chosen.outcome["epoch"] == 1
+    trial = recorded_trial(play_run, index)
+    assert trial.q.shape == (len(trial.t), 6) and trial.ball.shape == (len(trial.ball_t), 3)
+    assert trial.ball_t[0] == 0.0 and 0.0 < trial.t_start < trial.t_hit < trial.duration
+    np.testing.assert_allclose(trial.ball[0], chosen.outcome["state"][:3])  # the throw starts at the launch state
+    np.testing.assert_allclose(trial.joints_at(trial.t[3:5]), trial.q[3:5])
+    with pytest.raises(LookupError, match="no trial"):
+        recorded_trial(play_run, 10_000)
+
+
+def test_fig1_is_a_filmstrip_of_the_logged_swing(play_run):
+    figure = FIGURES["fig1"].draw([play_run])
+    images = [ax.images[0].get_array() for ax in figure.axes]
+    assert len(images) == fig1.FRAMES
+    assert all(image.shape == (*fig1.SIZE, 3) for image in images)
+    assert not np.array_equal(images[0], images[-1])  # the arm swung, the ball flew
+    assert "hit" in figure.axes[-1].get_title()
+
+
+def test_frames_follow_the_logged_joints_not_a_simulation(play_run):
+    trial = recorded_trial(play_run, pick_trial(play_run))
+    scene = Scene.from_config(play_run.config())
+    with Camera(scene, 48, 64, shadows=False) as camera:
+        a = trial_frames(scene, camera, trial, np.array([trial.t_hit]))[0]
+        scene.pose(trial.joints_at(trial.t_hit)[0], trial.ball_at(trial.t_hit)[0])
+        upto = int(np.sum(trial.ball_t <= trial.t_hit))
+        path = np.vstack([trial.ball[:upto], trial.ball_at(trial.t_hit), trial.ball[upto:]])
+        b = camera.render(path, upto + 1)
+    assert np.array_equal(a, b)
+    scene.pose(trial.joints_at(trial.t_hit)[0])
+    hit = next(r for r in play_run.read("/trial/outcome") if r.index == trial.index).outcome
+    assert np.linalg.norm(scene.site("paddle_centre") - hit["paddle_position"]) < 0.01
+
+
+def test_a_trial_video_is_an_mp4_of_the_rendered_frames(play_run, tmp_path):
+    import imageio.v2 as imageio
+
+    out = video.trial_video(play_run.path, out=tmp_path / "t.mp4", fps=10, speed=1.0)
+    reader = imageio.get_reader(out)
+    frames = reader.count_frames()
+    trial = recorded_trial(play_run, pick_trial(play_run))
+    assert frames == len(video.frame_times(trial, 10, 1.0))
+    assert reader.get_data(0).shape == (*video.SIZE, 3)
+    assert video.main([str(play_run.path), "--trial", "100000"]) == 2  # no such trial: an error, not a traceback
+
+
+def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run):
+    learner, bounds = policy.final_policy(play_run)
+    last = [r for r in play_run.trials() if r.outcome["test"] and r.outcome["epoch"] == 1]
+    for record in last:
+        np.testing.assert_allclose(np.clip(learner.predict(record.outcome["state"]), bounds[:, 0], bounds[:, 1]),
+                                   record.outcome["goal"], rtol=0, atol=1e-9)
+    figure = FIGURES["policy"].draw([play_run])
+    assert len(figure.axes) == 3 * len(policy.SWEPT)
+    sweep = policy.policy_sweep(learner, bounds, Scene.from_config(play_run.config()), 0, n=5)
+    assert np.all(sweep["paddle_std"] >= 0) and np.all(np.diff(sweep["value"]) > 0)
+
+
+def test_the_replay_has_trial_timelines_the_arm_and_the_camera(play_run, tmp_path):
+    from rerun.chunk import RrdReader
+
+    from rskills.figures.replay import replay
+
+    out = replay(play_run.path, tmp_path / "r.rrd", camera_trials_n=1)
+    chunks = list(RrdReader(out).stream())
+    paths = {c.entity_path for c in chunks}
+    assert {"/world/trial/executed/solids/capsule", "/world/trial/executed/solids/cylinder", "/camera/mujoco",
+            "/trajectories/trial/planned/hit/angle", "/metrics/epoch/test_success_rate", "/metrics/epoch/samples"} <= paths
+    solids = next(c for c in chunks if c.entity_path.endswith("solids/capsule") and not c.is_static)
+    assert {"time", "trial", "throw_time"} <= set(solids.timeline_names)

@@ -29,7 +29,8 @@ SEEDS    ?= 0,1,2,3,4
 RUN ?=
 SAVE ?=
 
-.PHONY: test figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
+.PHONY: test figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots thumbnails bench clean-results \
+	venv lint
 
 venv: $(DEV)
 
@@ -67,7 +68,7 @@ $(FIGURE_PNGS): $(FIGDIR)/%.png: $(RUNS)/%/default/done rskills/figures/%.py | $
 
 $(FIGURES) $(STUDIES): %: $(FIGDIR)/%.png
 
-figures: $(FIGURES) $(STUDIES)
+figures: $(FIGURES) $(STUDIES) fig1 policy
 	@echo "figures in $(FIGDIR)/"
 
 # Sweeps (4 lambdas x 5 seeds), one process per core with the joblib launcher: Fig. 9 (the striker in the
@@ -87,14 +88,42 @@ $(SWEEPS:%=$(FIGDIR)/%.png): $(FIGDIR)/%.png: $(RUNS)/%/sweep/done rskills/figur
 	$(PY) -m rskills.figures $*
 
 # One learning run of the striker (CrKR + QPMP + MuJoCo), written to results/runs/play/default with a Rerun file
-# (RERUN=live streams to a viewer instead).
+# (RERUN=live streams to a viewer instead) and an MP4 of its last test trial, rendered by MuJoCo.
 RERUN ?= file
+PLAY_RUN := $(RUNS)/play/default
 play: | $(DEV)
 	$(PY) -m experiments.run experiment=play logging.rerun=$(RERUN)
+	$(PY) -m rskills.figures video $(PLAY_RUN) --trial last
+
+$(PLAY_RUN)/done: | $(DEV)
+	$(MAKE) play
+
+# Fig. 1 (a logged swing of `make play`, rendered by MuJoCo offscreen) and the learned policy of Fig. 9's
+# lambda = 1, seed 0 run in Cartesian space.
+$(FIGDIR)/fig1.png: $(PLAY_RUN)/done rskills/figures/fig1.py rskills/figures/scene.py | $(DEV)
+	$(PY) -m rskills.figures fig1
+
+$(FIGDIR)/policy.png: $(RUNS)/fig9/sweep/done rskills/figures/policy.py | $(DEV)
+	$(PY) -m rskills.figures policy
+
+fig1: $(FIGDIR)/fig1.png
+policy: $(FIGDIR)/policy.png
 
 replay: | $(DEV)
 	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=out.rrd]" >&2; exit 2; }
-	$(PY) -m rskills.logs.replay $(RUN) $(if $(SAVE),--save $(SAVE))
+	$(PY) -m rskills.figures replay $(RUN) $(if $(SAVE),--save $(SAVE))
+
+# Screenshots of three replays in Rerun's web viewer, in headless Chromium (Debian package `chromium`), into
+# docs/img/; and the README's gallery thumbnails from the figures `make figures` wrote.
+IMG := docs/img
+FIG9_JOB := $(RUNS)/fig9/sweep/learner.lam=1.0,seed=0
+replay-shots: $(RUNS)/fig4/default/done $(RUNS)/fig11/default/done $(RUNS)/fig9/sweep/done | $(DEV)
+	$(PY) -m rskills.figures shots $(RUNS)/fig4/default $(IMG)/replay-fig4.jpg --anywhere
+	$(PY) -m rskills.figures shots $(RUNS)/fig11/default $(IMG)/replay-fig11.jpg
+	$(PY) -m rskills.figures shots $(FIG9_JOB) $(IMG)/replay-fig9.jpg
+
+thumbnails: figures | $(DEV)
+	$(PY) -m rskills.figures thumbnails $(FIGDIR) $(IMG)
 
 bench: $(BENCH)
 	$(PY) -m rskills.bench

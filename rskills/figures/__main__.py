@@ -1,7 +1,9 @@
 """``python -m rskills.figures figN [RUN ...] [--out results/figures]``: draw a thesis figure from run logs.
 
 ``python -m rskills.figures video RUN [--trial N]`` writes an MP4 of a logged trial (:mod:`rskills.figures.video`);
-``python -m rskills.figures replay RUN [--save out.rrd]`` replays a run in Rerun (:mod:`rskills.figures.replay`).
+``python -m rskills.figures replay RUN [--save out.rrd]`` replays a run in Rerun (:mod:`rskills.figures.replay`);
+``shots RUN OUT.jpg`` screenshots its replay in a browser (:mod:`rskills.figures.shots`); ``thumbnails FIGDIR OUT``
+writes the README's gallery (:mod:`rskills.figures.thumbnails`).
 """
 
 from __future__ import annotations
@@ -33,6 +35,10 @@ def main(argv: list[str] | None = None) -> int:
         from rskills.figures.shots import main as shots
 
         return shots(argv[1:])
+    if argv[:1] == ["thumbnails"]:
+        from rskills.figures.thumbnails import main as thumbnails
+
+        return thumbnails(argv[1:])
     parser = argparse.ArgumentParser(prog="python -m rskills.figures", description=__doc__)
     parser.add_argument("figure", choices=sorted(FIGURES))
     parser.add_argument("runs", nargs="*", type=Path, help="run directories or .mcap files (default: the "

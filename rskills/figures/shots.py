@@ -1,7 +1,8 @@
 """Screenshots of Rerun replays as a user sees them: Rerun's web viewer in headless Chromium.
 
-``python -m rskills.figures shots RRD OUT.png`` (``make replay-shots`` for fig4, fig11 and a striker run) serves the
-recording with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian package
+``python -m rskills.figures shots RUN OUT.jpg`` (``make replay-shots`` for fig4, fig11 and a Fig. 9 run) replays the
+run (:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the recording (``rerun rrd optimize``: a few
+hundred chunks rather than thousands, which the web viewer loads far faster), serves it with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian package
 ``chromium``; WebGL through SwiftShader on the CPU) with a fresh profile, waits until the viewer has drawn the
 recording (:func:`has_content` in the 3D view's region, and two shots alike), and saves a screenshot. Chromium is
 driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client).
@@ -13,7 +14,9 @@ import argparse
 import base64
 import io
 import json
+import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -84,16 +87,22 @@ def _wait_http(url: str, timeout: float) -> str:
 
 @contextmanager
 def _process(args: list[str]):
-    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    """Run ``args`` for the block's duration, in a session of its own, ended with all its children (``rerun`` is a
+    Python wrapper around the viewer's binary; Chromium starts helpers)."""
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
         yield proc
     finally:
-        proc.terminate()
-        try:
-            proc.wait(10)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
+        for sig, wait in ((signal.SIGTERM, 10), (signal.SIGKILL, 5)):
+            try:
+                os.killpg(proc.pid, sig)
+            except ProcessLookupError:
+                break
+            try:
+                proc.wait(wait)
+                break
+            except subprocess.TimeoutExpired:
+                continue
 
 
 class _DevTools:
@@ -170,16 +179,31 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
     return ok
 
 
+def recording(run: Path, out: Path) -> Path:
+    """The compacted Rerun recording of ``run`` (run directory, ``.mcap`` or ``.rrd``) written to ``out``."""
+    rerun = str(Path(sys.executable).with_name("rerun"))
+    with tempfile.TemporaryDirectory(prefix="rskills-replay-") as tmp:
+        raw = run
+        if run.suffix != ".rrd":
+            from rskills.figures.replay import replay
+
+            raw = replay(run, Path(tmp) / "raw.rrd")
+        subprocess.run([rerun, "rrd", "optimize", str(raw), "-o", str(out)], check=True, capture_output=True)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures shots", description=__doc__.splitlines()[0])
-    parser.add_argument("rrd", type=Path)
-    parser.add_argument("out", type=Path)
+    parser.add_argument("run", type=Path, help="run directory, .mcap log or .rrd recording")
+    parser.add_argument("out", type=Path, help="screenshot (.png or .jpg)")
     parser.add_argument("--anywhere", action="store_true", help="check for content anywhere, not in the 3D view's "
                         "region (a replay without a 3D view)")
     args = parser.parse_args(argv)
     try:
-        ok = screenshot(args.rrd, args.out, region=None if args.anywhere else VIEW_3D)
-    except (FileNotFoundError, TimeoutError) as error:
+        with tempfile.TemporaryDirectory(prefix="rskills-shots-") as tmp:
+            rrd = recording(args.run, Path(tmp) / "replay.rrd")
+            ok = screenshot(rrd, args.out, region=None if args.anywhere else VIEW_3D)
+    except (FileNotFoundError, TimeoutError, subprocess.CalledProcessError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     print(f"wrote {args.out}" + ("" if ok else " (WARNING: the viewer had drawn nothing there yet)"))

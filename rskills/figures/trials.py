@@ -129,3 +129,18 @@ def pick_trial(reader: LogReader) -> int:
         raise LookupError(f"{reader.path}: no recorded successful test trial (record_trials, record_last_epoch)")
     last = max(r.outcome["epoch"] for r in good)
     return min((r for r in good if r.outcome["epoch"] == last), key=lambda r: (r.outcome["cost"], r.index)).index
+
+
+def last_test_trial(reader: LogReader) -> int:
+    """The last recorded test trial (the last epoch's last test throw, if it was executed).
+
+    Raises
+    ------
+    LookupError
+        If the log holds no recorded test trial.
+    """
+    recorded = set(recorded_indices(reader))
+    tests = [r.index for r in reader.trials() if r.index in recorded and r.outcome["test"]]
+    if not tests:
+        raise LookupError(f"{reader.path}: no recorded test trial (record_trials, record_last_epoch)")
+    return max(tests)

@@ -1,7 +1,7 @@
 """Trial videos: a logged trial rendered by MuJoCo (:mod:`rskills.figures.scene`) and written as an MP4.
 
-``python -m rskills.figures video RUN [--trial N] [--out PATH]`` (default: the trial Fig. 1 shows, written to
-``RUN/trial-N.mp4``). Frames are the logged executed joints and ball at :data:`FPS` frames per second of video,
+``python -m rskills.figures video RUN [--trial N|last] [--out PATH]`` (default: the trial Fig. 1 shows; ``last``: the
+last recorded test trial; written to ``RUN/trial-N.mp4``). Frames are the logged executed joints and ball at :data:`FPS` frames per second of video,
 :data:`SPEED` × real time, from the throw to the end of the recording; the ball's logged path is drawn. The MP4 is
 H.264 through the ffmpeg binary that ``imageio-ffmpeg`` ships in its wheel.
 """
@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
-from rskills.figures.trials import RecordedTrial, pick_trial, recorded_trial
+from rskills.figures.trials import RecordedTrial, last_test_trial, pick_trial, recorded_trial
 from rskills.logs import LogReader
 
 FPS = 30
@@ -54,13 +54,18 @@ def write_mp4(frames: list[np.ndarray], path: Path, fps: float = FPS) -> Path:
     return path
 
 
-def trial_video(run: Path, index: int | None = None, out: Path | None = None, fps: float = FPS,
+def trial_video(run: Path, index: int | str | None = None, out: Path | None = None, fps: float = FPS,
                 speed: float = SPEED) -> Path:
-    """Render trial ``index`` of the run at ``run`` (directory or ``.mcap``; default trial: :func:`pick_trial`)
-    to an MP4; returns its path (default ``<run dir>/trial-<index>.mp4``)."""
+    """Render trial ``index`` of the run at ``run`` (directory or ``.mcap``; default trial: :func:`pick_trial`,
+    ``"last"``: :func:`last_test_trial`) to an MP4; returns its path (default ``<run dir>/trial-<index>.mp4``)."""
     path = run / "log.mcap" if run.suffix != ".mcap" else run
     reader = LogReader(path)
-    index = pick_trial(reader) if index is None else index
+    if index == "last":
+        index = last_test_trial(reader)
+    elif index is None:
+        index = pick_trial(reader)
+    elif not isinstance(index, int):
+        raise ValueError(f"--trial must be a trial index or 'last', got {index!r}")
     trial = recorded_trial(reader, index)
     frames = render_trial(reader, trial, frame_times(trial, fps, speed))
     return write_mp4(frames, out if out is not None else path.parent / f"trial-{index}.mp4", fps)
@@ -70,8 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures video",
                                      description="Write an MP4 of a logged trial, rendered by MuJoCo.")
     parser.add_argument("run", type=Path, help="run directory (holding log.mcap) or .mcap file")
-    parser.add_argument("--trial", type=int, default=None, help="trial index (default: the best successful "
-                        "test trial of the last epoch)")
+    parser.add_argument("--trial", type=lambda v: v if v == "last" else int(v), default=None,
+                        help="trial index, or 'last' (the last recorded test trial); default: the best successful "
+                        "test trial of the last epoch")
     parser.add_argument("--out", type=Path, default=None, help="MP4 path (default RUN/trial-N.mp4)")
     parser.add_argument("--fps", type=float, default=FPS)
     parser.add_argument("--speed", type=float, default=SPEED, help="playback speed (0.25: 4x slow motion)")

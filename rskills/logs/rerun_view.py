@@ -71,6 +71,8 @@ JOINT_COLORS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (1
 """One colour per joint (matplotlib's tab10); a planned trajectory draws it lighter and thinner."""
 MATCH = 1e-6
 """Tolerance [s] when placing a record in its trial by record time."""
+GAP = 1e-3
+"""A trial's trajectory ends with a NaN sample this long [s] after its last: the plots break the line there."""
 
 
 @dataclass(frozen=True)
@@ -361,6 +363,9 @@ class RerunView:
             rr.send_columns(path, indexes=times,
                             columns=rr.Scalars.columns(scalars=values.astype(np.float64)),
                             recording=self.recording)
+            if trial is not None:  # a gap after the swing, so that no line joins it to the next trial's
+                self._set_times(traj.time + float(traj.t[-1]) + GAP, trial)
+                self.recording.log(path, rr.Scalars(np.full(values.shape[1], np.nan)))
 
     def _hit(self, base: str, traj: Trajectory, trial) -> bool:
         """Mark the planned swing's end (the hit) on every joint panel; True if the marker entities are new."""
@@ -469,12 +474,17 @@ class RerunView:
                         if len(spatial) > 1 else spatial[0])
             shares.append(3.0)
         paths = self.metric_paths
+        whole = rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
+                                                      end=rrb.TimeRangeBoundary.infinite()))
+        legend = rrb.PlotLegend(corner=rrb.components.Corner2D.RightBottom)
         if paths["rates"]:
             side.append(rrb.TimeSeriesView(name="learning curve (rates per epoch)", origin="/",
-                                           contents=[f"+ {p}" for p in paths["rates"]],
-                                           axis_y=rrb.ScalarAxis(range=(0.0, 1.0), zoom_lock=True)))
+                                           contents=[f"+ {p}" for p in paths["rates"]], axis_x=whole,
+                                           axis_y=rrb.ScalarAxis(range=(0.0, 1.0), zoom_lock=True),
+                                           plot_legend=legend))
             shares.append(2.0)
-        tabs = [rrb.TimeSeriesView(name=title, origin="/", contents=[f"+ {p}" for p in paths[group]])
+        tabs = [rrb.TimeSeriesView(name=title, origin="/", contents=[f"+ {p}" for p in paths[group]], axis_x=whole,
+                                   plot_legend=legend)
                 for group, title in (("counts", "counts"), ("other", "metrics")) if paths[group]]
         if "learner_sample" in self.types or "learner_query" in self.types:
             tabs.append(rrb.TimeSeriesView(name="learner", origin="learner"))

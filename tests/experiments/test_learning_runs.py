@@ -18,6 +18,20 @@ def test_fig2_runs_the_thesis_toy(tmp_path):
     assert np.all(posterior["variance"] >= -1e-12)
     k = int(np.argmin(np.abs(posterior["x"] - samples[0].state[0])))
     assert posterior["variance"][k] < 1e-3 < posterior["variance"].max()  # certain at the demonstration only
+    from matplotlib.collections import LineCollection
+
+    figure = FIGURES["fig2"].draw([reader])
+    costs = np.array([s.cost for s in samples])
+    for ax in figure.axes:  # every cost bar stays on the axes; a clipped one has its cost written
+        low, high = ax.get_ylim()
+        bars = [c for c in ax.collections if isinstance(c, LineCollection)]
+        ends = np.concatenate([np.asarray(seg)[:, 1] for c in bars for seg in c.get_segments()])
+        assert len(ends) == 2 * len(samples) and np.all((ends >= low) & (ends <= high))
+        clipped = (np.array([s.goal[0] for s in samples]) + costs > high) | \
+            (np.array([s.goal[0] for s in samples]) - costs < low)
+        assert clipped.any()  # the toy's bad samples cost far more than the axis
+        written = sorted(t.get_text() for t in ax.texts)
+        assert written == sorted(f"cost {c:.1f}" for c in costs[clipped])
     first = save(FIGURES["fig2"].draw([reader]), tmp_path / "a" / "fig2")
     second = save(FIGURES["fig2"].draw([reader]), tmp_path / "b" / "fig2")
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]

@@ -118,8 +118,8 @@ replay: | $(DEV)
 IMG := docs/img
 FIG9_JOB := $(RUNS)/fig9/sweep/learner.lam=1.0,seed=0
 replay-shots: $(RUNS)/fig4/default/done $(RUNS)/fig11/default/done $(RUNS)/fig9/sweep/done | $(DEV)
-	$(PY) -m rskills.figures shots $(RUNS)/fig4/default $(IMG)/replay-fig4.jpg --anywhere
-	$(PY) -m rskills.figures shots $(RUNS)/fig11/default $(IMG)/replay-fig11.jpg
+	$(PY) -m rskills.figures shots $(RUNS)/fig4/default $(IMG)/replay-fig4.jpg --layout imitation
+	$(PY) -m rskills.figures shots $(RUNS)/fig11/default $(IMG)/replay-fig11.jpg --layout tracking
 	$(PY) -m rskills.figures shots $(FIG9_JOB) $(IMG)/replay-fig9.jpg
 
 thumbnails: figures | $(DEV)

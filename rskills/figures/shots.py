@@ -34,10 +34,15 @@ CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-angle=sw
                   "--disable-sync", "--no-first-run", "--hide-scrollbars")
 WINDOW = (1440, 900)
 """Browser window [px], width and height."""
-VIEW_3D = (0.55, 0.08, 1.0, 0.55)
-"""Where the 3D view sits in a striker or tracking replay's layout: (left, top, right, bottom) as fractions."""
-TIMEOUT = 240.0
-"""Seconds to wait for the viewer to draw the recording."""
+LAYOUTS = {"striker": (0.42, 0.06, 1.0, 0.45), "tracking": (0.05, 0.06, 0.95, 0.9), "imitation": (0.0, 0.05, 1.0, 0.95)}
+"""Where the 3D view (and the camera beside it) sits in a replay's layout, (left, top, right, bottom) as fractions of
+the window: a striker run's (joint panels on the left), a tracked throw's (the 3D view alone); an imitation run has
+no 3D view, so the whole page."""
+VIEW_3D = LAYOUTS["striker"]
+TIMEOUT = 480.0
+"""Seconds to wait for the viewer to draw the recording (minutes for a Fig. 9 run on 2 busy cores)."""
+STABLE = 2
+"""Consecutive unchanged shots that say the viewer has finished loading."""
 
 
 def find_chromium() -> str:
@@ -106,12 +111,10 @@ def _process(args: list[str]):
 
 
 class _DevTools:
-    """A minimal DevTools-protocol client for one page."""
+    """A minimal DevTools-protocol client for one page, over an open websocket."""
 
-    def __init__(self, ws_url: str) -> None:
-        from websockets.sync.client import connect
-
-        self.ws = connect(ws_url, max_size=None)
+    def __init__(self, ws) -> None:
+        self.ws = ws
         self.next_id = 0
 
     def call(self, method: str, **params) -> dict:
@@ -124,9 +127,6 @@ class _DevTools:
                     raise RuntimeError(f"DevTools {method}: {message['error']}")
                 return message.get("result", {})
 
-    def close(self) -> None:
-        self.ws.close()
-
 
 def _decode(png: bytes) -> np.ndarray:
     from PIL import Image
@@ -138,8 +138,9 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
                settle: float = 8.0) -> bool:
     """Serve ``rrd``, load it in headless Chromium, save a screenshot to ``out`` (PNG, or JPEG by suffix).
 
-    Waits until :func:`has_content` holds in ``region`` (None: anywhere) and two shots ``settle`` s apart are
-    alike, or ``timeout`` s. Returns whether the content check held.
+    Waits until :func:`has_content` holds in ``region`` (None: anywhere) and :data:`STABLE` + 1 shots ``settle`` s
+    apart are alike (a viewer still loading changes between shots), or ``timeout`` s. Returns whether the content
+    check held.
     """
     rerun = rerun or str(Path(sys.executable).with_name("rerun"))
     web, grpc, debug = _free_port(), _free_port(), _free_port()
@@ -152,26 +153,26 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
         _wait_http(f"http://127.0.0.1:{web}/", 30)
         pages = json.loads(_wait_http(f"http://127.0.0.1:{debug}/json", 30))
         page = next(p for p in pages if p.get("type") == "page")
-        tools = _DevTools(page["webSocketDebuggerUrl"])
-        try:
+        from websockets.sync.client import connect
+
+        with connect(page["webSocketDebuggerUrl"], max_size=None) as ws:
+            tools = _DevTools(ws)
             tools.call("Emulation.setDeviceMetricsOverride", width=WINDOW[0], height=WINDOW[1],
                        deviceScaleFactor=1, mobile=False)
             source = quote(f"rerun+http://127.0.0.1:{grpc}/proxy", safe="")
             tools.call("Page.navigate", url=f"http://127.0.0.1:{web}/?url={source}")
             deadline = time.monotonic() + timeout
-            previous, ok = None, False
+            previous, ok, alike = None, False, 0
             while True:
                 time.sleep(settle)
                 png = base64.b64decode(tools.call("Page.captureScreenshot", format="png")["data"])
                 image = _decode(png)
                 ok = has_content(image, region or whole)
-                if ok and previous is not None and np.mean(np.abs(image.astype(int) - previous)) < 1.0:
+                same = previous is not None and np.mean(np.abs(image.astype(int) - previous)) < 1.0
+                alike = alike + 1 if ok and same else 0
+                if alike >= STABLE or time.monotonic() > deadline:
                     break
                 previous = image.astype(int)
-                if time.monotonic() > deadline:
-                    break
-        finally:
-            tools.close()
     out.parent.mkdir(parents=True, exist_ok=True)
     from PIL import Image
 
@@ -196,13 +197,13 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures shots", description=__doc__.splitlines()[0])
     parser.add_argument("run", type=Path, help="run directory, .mcap log or .rrd recording")
     parser.add_argument("out", type=Path, help="screenshot (.png or .jpg)")
-    parser.add_argument("--anywhere", action="store_true", help="check for content anywhere, not in the 3D view's "
-                        "region (a replay without a 3D view)")
+    parser.add_argument("--layout", choices=sorted(LAYOUTS), default="striker",
+                        help="the replay's layout: where to look for the 3D view's content")
     args = parser.parse_args(argv)
     try:
         with tempfile.TemporaryDirectory(prefix="rskills-shots-") as tmp:
             rrd = recording(args.run, Path(tmp) / "replay.rrd")
-            ok = screenshot(rrd, args.out, region=None if args.anywhere else VIEW_3D)
+            ok = screenshot(rrd, args.out, region=LAYOUTS[args.layout])
     except (FileNotFoundError, TimeoutError, subprocess.CalledProcessError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -4,7 +4,7 @@ Entity paths (``<topic>`` is the MCAP topic without its leading ``/``, and witho
 its first component if that equals the root, so ``/trials`` logs under ``trials/``):
 
 - trajectory: ``trajectories/<topic>/<label>/{angle,velocity,acceleration}`` — ``rr.Scalars`` of D series (one
-  per joint, named ``j<k> <kind>`` in the legend), sent with ``rr.send_columns`` on timeline ``time`` = record
+  per joint, named ``j<k> <kind>`` in the legend; a single joint's is named ``<label> (<kind>)``), sent with ``rr.send_columns`` on timeline ``time`` = record
   time + ``t`` (s)
 - ball_truth, measurement: ``world/<topic>`` — ``rr.Points3D``
 - estimate: ``world/<topic>`` (mean position, Points3D), ``world/<topic>/covariance`` (2σ position
@@ -19,8 +19,8 @@ its first component if that equals the root, so ``/trials`` logs under ``trials/
   ``world/<topic>`` — ``rr.Points3D`` per sample on timeline ``time`` = record time + ``t``, and
   ``world/<topic>/path`` — ``rr.LineStrips3D`` of the whole track at the record time
 - scene: once the records include ball data (truth, or a 3D track) and an executed trajectory of a 6-DOF arm
-  (a table-tennis trial), the table and the net of ``rskills.sim.world`` as static ``rr.Boxes3D`` at
-  ``world/scene/{table,net}``
+  (a table-tennis trial) or motion-capture measurements (a tracked throw), the table and the net of
+  ``rskills.sim.world`` as static ``rr.Boxes3D`` at ``world/scene/{table,net}``
 
 Timeline ``time`` is a duration in seconds of simulated time. Given a :class:`TrialClock` (the replay builds one
 from ``/trials``), every record of a trial also gets timelines ``trial`` (sequence: its index) and ``throw_time``
@@ -68,9 +68,11 @@ SOLID_RATE = 30.0
 """Poses per second [Hz] of the arm's solids (thinned from the executed trajectory)."""
 HIT_COLOR = (230, 30, 30)
 JOINT_COLORS = ((31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189), (140, 86, 75))
-"""One colour per joint (matplotlib's tab10); a planned trajectory draws it lighter and thinner."""
+"""One colour per joint of an arm (matplotlib's tab10), lighter when planned; per trajectory for a single joint."""
 MATCH = 1e-6
 """Tolerance [s] when placing a record in its trial by record time."""
+EYE = ((1.2, 1.4, 1.9), (-0.4, -0.9, 1.0))
+"""Where the 3D view of a table-tennis scene looks from and at [m] (behind the robot's right, over the table)."""
 GAP = 1e-3
 """A trial's trajectory ends with a NaN sample this long [s] after its last: the plots break the line there."""
 
@@ -212,7 +214,10 @@ class RerunView:
         self.styled: set[str] = set()  # entities whose series style was logged
         self.types: set[str] = set()
         self.metric_paths: dict[str, list[str]] = {"rates": [], "counts": [], "other": []}
+        self.learner_records = 0
+        self.points: dict[str, int] = {}  # values logged per metric entity (a single claim draws no curve)
         self.images: list[tuple[str, str]] = []  # (entity path, view name)
+        self.trails: list[str] = []  # per-sample ball points, drawn with their past in the 3D view
         self.arm_executed = False  # an executed 6-DOF trajectory was seen
         self.scene_logged = False
 
@@ -266,10 +271,11 @@ class RerunView:
         rec = self.recording
         self._set_times(record.time, trial)
         if isinstance(record, BallTruth | Measurement):
-            rec.log(under("world", topic), rr.Points3D([record.position], radii=BALL_RADIUS,
-                                                        colors=[COLORS[record.TYPE]]))
-            if isinstance(record, BallTruth):
-                self._scene()
+            path = under("world", topic)
+            rec.log(path, rr.Points3D([record.position], radii=BALL_RADIUS, colors=[COLORS[record.TYPE]]))
+            if path not in self.trails:
+                self.trails.append(path)
+            self._scene()
         elif isinstance(record, Estimate):
             self._estimate(under("world", topic), record)
         elif isinstance(record, Metrics):
@@ -278,8 +284,12 @@ class RerunView:
             rec.set_time("trial", sequence=record.index)
             self._scalars(under("trials", topic), record.outcome, None)
         elif isinstance(record, LearnerSample):
+            self.learner_records += 1
+            changed = changed or self.learner_records == 2
             rec.log(under("learner", topic, "cost"), rr.Scalars(record.cost))
         elif isinstance(record, LearnerQuery):
+            self.learner_records += 1
+            changed = changed or self.learner_records == 2
             for name, values in (("mean", record.mean), ("variance", record.variance)):
                 for k, v in enumerate(np.ravel(values)):
                     rec.log(under("learner", topic, name, f"g{k}"), rr.Scalars(float(v)))
@@ -308,8 +318,10 @@ class RerunView:
             self.images.append((path, name))
 
     def _scene(self) -> None:
-        """Log the table and the net (static) once ball data and an executed 6-DOF trajectory were seen."""
-        if self.scene_logged or not (self.arm_executed and self.types & {"ball_truth", "track"}):
+        """Log the table and the net (static) once ball data and an executed 6-DOF trajectory (a table-tennis trial)
+        or the motion capture's measurements (a tracked throw) were seen."""
+        table_tennis = self.arm_executed or "measurement" in self.types
+        if self.scene_logged or not (table_tennis and self.types & {"ball_truth", "track"}):
             return
         self.scene_logged = True
         for name, (centre, half) in scene_boxes().items():
@@ -354,18 +366,27 @@ class RerunView:
             path = child(base, name)
             if path not in self.styled:
                 self.styled.add(path)
-                planned = traj.kind != "executed"
-                colors = [JOINT_COLORS[k % len(JOINT_COLORS)] for k in range(values.shape[1])]
-                self.recording.log(path, rr.SeriesLines(
-                    colors=[tuple(int(c + (255 - c) * 0.45) for c in rgb) for rgb in colors] if planned else colors,
-                    widths=[1.0 if planned else 2.0] * values.shape[1],
-                    names=[f"j{k} {traj.kind}" for k in range(values.shape[1])]), static=True)
+                self.recording.log(path, self._style(base, traj, values.shape[1]), static=True)
             rr.send_columns(path, indexes=times,
                             columns=rr.Scalars.columns(scalars=values.astype(np.float64)),
                             recording=self.recording)
             if trial is not None:  # a gap after the swing, so that no line joins it to the next trial's
                 self._set_times(traj.time + float(traj.t[-1]) + GAP, trial)
                 self.recording.log(path, rr.Scalars(np.full(values.shape[1], np.nan)))
+
+    def _style(self, base: str, traj: Trajectory, dofs: int) -> rr.SeriesLines:
+        """One joint's trajectories (an imitation figure) get a colour each and their label as name; an arm's, a
+        colour per joint, lighter and thinner when planned, named ``j<k> <kind>``."""
+        executed = traj.kind == "executed"
+        if dofs == 1:
+            colour = JOINT_COLORS[self.trajectory_bases.index(base) % len(JOINT_COLORS)]
+            return rr.SeriesLines(colors=[colour], widths=[2.0 if executed else 1.5],
+                                  names=[f"{traj.label} ({traj.kind})"])
+        colours = [JOINT_COLORS[k % len(JOINT_COLORS)] for k in range(dofs)]
+        if not executed:
+            colours = [tuple(int(c + (255 - c) * 0.45) for c in rgb) for rgb in colours]
+        return rr.SeriesLines(colors=colours, widths=[2.0 if executed else 1.0] * dofs,
+                              names=[f"j{k} {traj.kind}" for k in range(dofs)])
 
     def _hit(self, base: str, traj: Trajectory, trial) -> bool:
         """Mark the planned swing's end (the hit) on every joint panel; True if the marker entities are new."""
@@ -413,7 +434,7 @@ class RerunView:
 
     def _metrics(self, root: str, record: Metrics) -> bool:
         """Per-epoch metrics at their epoch's last trial (if known); each name sorted into rates (names ending in
-        ``_rate``, 0–1), counts (integers) or other. True if a new metric appeared."""
+        ``_rate``, 0–1), counts (integers) or other. True if a metric got its second value (its panel appears)."""
         values = record.values
         epoch = values.get("epoch")
         end = None
@@ -428,9 +449,10 @@ class RerunView:
                 continue
             group = "rates" if name.endswith("_rate") else "counts" if isinstance(v, int) else "other"
             path = child(root, name)
+            self.points[path] = self.points.get(path, 0) + 1
+            changed = changed or self.points[path] == 2  # its curve (and panel) appears with its second value
             if path not in self.metric_paths[group]:
                 self.metric_paths[group].append(path)
-                changed = True
         return changed
 
     def _scalars(self, root: str, values: dict, time: float | None) -> None:
@@ -459,7 +481,8 @@ class RerunView:
 
     def blueprint(self) -> rrb.Blueprint:
         """Joint panels for trajectories; a 3D view if ball data were logged, beside any image stream; per-epoch
-        rates on 0–1; counts, other metrics and learner samples' costs in tabs of their own."""
+        rates on 0–1; counts, other metrics and learner samples' costs in tabs of their own. A metric logged once
+        (a claim) draws no curve, so it gets no panel."""
         views: list = []
         if self.trajectory_bases:
             views.append(rrb.Vertical(*self._joint_views()))
@@ -467,13 +490,21 @@ class RerunView:
         shares: list[float] = []
         spatial: list = []
         if self.types & {"ball_truth", "measurement", "estimate", "track", "solids"}:
-            spatial.append(rrb.Spatial3DView(name="world", origin="world"))
+            eye = rrb.EyeControls3D(position=EYE[0], look_target=EYE[1], eye_up=(0.0, 0.0, 1.0)) \
+                if self.scene_logged else None
+            # the ball's points up to the cursor (a trial's, when the run has trials), not only the latest
+            start = rrb.TimeRangeBoundary.infinite() if self.clock is None \
+                else rrb.TimeRangeBoundary.cursor_relative(seconds=-SWING_WINDOW)
+            trail = rrb.VisibleTimeRanges([rrb.VisibleTimeRange(
+                "time", start=start, end=rrb.TimeRangeBoundary.cursor_relative(seconds=0.0))])
+            spatial.append(rrb.Spatial3DView(name="world", origin="world", eye_controls=eye,
+                                             overrides={path: [trail] for path in self.trails}))
         spatial += [rrb.Spatial2DView(name=name, origin=path) for path, name in self.images]
         if spatial:
-            side.append(rrb.Horizontal(*spatial, column_shares=[3, 2][:len(spatial)] if len(spatial) == 2 else None)
+            side.append(rrb.Horizontal(*spatial, column_shares=[3] + [2] * (len(spatial) - 1))
                         if len(spatial) > 1 else spatial[0])
             shares.append(3.0)
-        paths = self.metric_paths
+        paths = {group: [p for p in listed if self.points.get(p, 0) > 1] for group, listed in self.metric_paths.items()}
         whole = rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
                                                       end=rrb.TimeRangeBoundary.infinite()))
         legend = rrb.PlotLegend(corner=rrb.components.Corner2D.RightBottom)
@@ -486,8 +517,8 @@ class RerunView:
         tabs = [rrb.TimeSeriesView(name=title, origin="/", contents=[f"+ {p}" for p in paths[group]], axis_x=whole,
                                    plot_legend=legend)
                 for group, title in (("counts", "counts"), ("other", "metrics")) if paths[group]]
-        if "learner_sample" in self.types or "learner_query" in self.types:
-            tabs.append(rrb.TimeSeriesView(name="learner", origin="learner"))
+        if self.learner_records > 1:
+            tabs.append(rrb.TimeSeriesView(name="learner", origin="learner", axis_x=whole))
         if tabs:
             side.append(rrb.Tabs(*tabs) if len(tabs) > 1 else tabs[0])
             shares.append(1.5)

@@ -26,7 +26,8 @@ def test_the_loading_screen_has_no_content_and_a_drawn_3d_view_has():
     image = loading_screen()
     assert not shots.has_content(image)
     left, top, right, bottom = shots.VIEW_3D
-    image[int(0.6 * 900):int(0.62 * 900) + 40, int(0.7 * 1440):int(0.7 * 1440) + 200] = (25, 50, 130)  # the table
+    row, col = int((top + bottom) / 2 * 900), int((left + right) / 2 * 1440)
+    image[row:row + 60, col:col + 200] = (25, 50, 130)  # the table, in the 3D view
     assert shots.has_content(image)
     assert not shots.has_content(image, region=(0.0, 0.6, 0.3, 1.0))  # ... but not in the empty region
 
@@ -35,10 +36,10 @@ def test_the_loading_screen_has_no_content_and_a_drawn_3d_view_has():
 def test_the_committed_replay_screenshots_are_not_loading_screens():
     from PIL import Image
 
+    layouts = {"replay-fig4.jpg": "imitation", "replay-fig11.jpg": "tracking", "replay-fig9.jpg": "striker"}
     for path in sorted(IMG.glob("replay-*.jpg")):
         image = np.asarray(Image.open(path).convert("RGB"))
-        region = (0.0, 0.0, 1.0, 1.0) if "fig4" in path.name else shots.VIEW_3D
-        assert shots.has_content(image, region), path
+        assert shots.has_content(image, shots.LAYOUTS[layouts[path.name]]), path
 
 
 def test_the_gallery_stays_small():

@@ -13,7 +13,6 @@ from matplotlib.figure import Figure
 
 from rskills.logs import LogReader
 
-
 COLOR, BAR_COLOR = "tab:red", "tab:orange"
 
 

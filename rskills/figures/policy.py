@@ -45,8 +45,8 @@ def final_policy(reader: LogReader):
     ValueError
         If the log is not a striker run's or holds fewer samples than its demonstrations.
     """
-    from experiments.striker import make_learner, output_bounds  # the run's own construction (issue 11: skill/)
     from experiments.schema import robot_spec
+    from experiments.striker import make_learner, output_bounds  # the run's own construction (issue 11: skill/)
 
     cfg = OmegaConf.create(reader.config())
     if cfg.get("experiment", {}).get("kind") != "striker":

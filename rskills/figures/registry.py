@@ -65,7 +65,8 @@ class FigureSpec:
         for run in runs:
             path = run / "log.mcap" if run.suffix != ".mcap" else run
             if not path.is_file():
-                command = "make sweep" if self.sweep or self.job else f"python -m experiments.run experiment={self.experiment}"
+                command = "make sweep" if self.sweep or self.job \
+                    else f"python -m experiments.run experiment={self.experiment}"
                 raise MissingRunError(
                     f"{self.name}: no log at {path}. Run the experiment first: `make {self.name}` (or `{command}`)")
             readers.append(LogReader(path))

@@ -1,11 +1,12 @@
 """Screenshots of Rerun replays as a user sees them: Rerun's web viewer in headless Chromium.
 
-``python -m rskills.figures shots RUN OUT.jpg`` (``make replay-shots`` for fig4, fig11 and a Fig. 9 run) replays the
-run (:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the recording (``rerun rrd optimize``: a few
-hundred chunks rather than thousands, which the web viewer loads far faster), serves it with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian package
-``chromium``; WebGL through SwiftShader on the CPU) with a fresh profile, waits until the viewer has drawn the
-recording (:func:`has_content` in the 3D view's region, and two shots alike), and saves a screenshot. Chromium is
-driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client).
+``python -m rskills.figures shots RUN OUT.jpg [--layout striker|tracking|imitation]`` (``make replay-shots`` for fig4,
+fig11 and a Fig. 9 run) replays the run (:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the
+recording (``rerun rrd optimize``: a few hundred chunks rather than thousands, which the web viewer loads far
+faster), serves it with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian
+package ``chromium``; WebGL through SwiftShader on the CPU) with a fresh profile, waits until the viewer has drawn
+the recording (:func:`has_content` in the layout's 3D view region, and shots alike), and saves a screenshot.
+Chromium is driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client).
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Trial videos: a logged trial rendered by MuJoCo (:mod:`rskills.figures.scene`) and written as an MP4.
 
 ``python -m rskills.figures video RUN [--trial N|last] [--out PATH]`` (default: the trial Fig. 1 shows; ``last``: the
-last recorded test trial; written to ``RUN/trial-N.mp4``). Frames are the logged executed joints and ball at :data:`FPS` frames per second of video,
-:data:`SPEED` × real time, from the throw to the end of the recording; the ball's logged path is drawn. The MP4 is
-H.264 through the ffmpeg binary that ``imageio-ffmpeg`` ships in its wheel.
+last recorded test trial; written to ``RUN/trial-N.mp4``). Frames are the logged executed joints and ball at
+:data:`FPS` frames per second of video, :data:`SPEED` × real time, from the throw to the end of the recording; the
+ball's logged path is drawn. The MP4 is H.264 through the ffmpeg binary that ``imageio-ffmpeg`` ships in its wheel.
 """
 
 from __future__ import annotations

@@ -4,8 +4,8 @@ Entity paths (``<topic>`` is the MCAP topic without its leading ``/``, and witho
 its first component if that equals the root, so ``/trials`` logs under ``trials/``):
 
 - trajectory: ``trajectories/<topic>/<label>/{angle,velocity,acceleration}`` — ``rr.Scalars`` of D series (one
-  per joint, named ``j<k> <kind>`` in the legend; a single joint's is named ``<label> (<kind>)``), sent with ``rr.send_columns`` on timeline ``time`` = record
-  time + ``t`` (s)
+  per joint, named ``j<k> <kind>`` in the legend; a single joint's is named ``<label> (<kind>)``), sent with
+  ``rr.send_columns`` on timeline ``time`` = record time + ``t`` (s)
 - ball_truth, measurement: ``world/<topic>`` — ``rr.Points3D``
 - estimate: ``world/<topic>`` (mean position, Points3D), ``world/<topic>/covariance`` (2σ position
   ellipsoid, Ellipsoids3D), ``world/<topic>/prediction`` (predicted path, LineStrips3D)
@@ -273,11 +273,12 @@ class RerunView:
         if isinstance(record, BallTruth | Measurement):
             path = under("world", topic)
             rec.log(path, rr.Points3D([record.position], radii=BALL_RADIUS, colors=[COLORS[record.TYPE]]))
-            if path not in self.trails:
-                self.trails.append(path)
+            self._trail(path)
             self._scene()
         elif isinstance(record, Estimate):
-            self._estimate(under("world", topic), record)
+            path = under("world", topic)
+            self._estimate(path, record)
+            self._trail(path)
         elif isinstance(record, Metrics):
             changed = self._metrics(under("metrics", topic), record) or changed
         elif isinstance(record, Trial):
@@ -316,6 +317,11 @@ class RerunView:
             self.recording.log(path, rr.Image(frame).compress(jpeg_quality=jpeg_quality))
         if (path, name) not in self.images:
             self.images.append((path, name))
+
+    def _trail(self, path: str) -> None:
+        """Draw ``path``'s points with their past in the 3D view (:meth:`blueprint`)."""
+        if path not in self.trails:
+            self.trails.append(path)
 
     def _scene(self) -> None:
         """Log the table and the net (static) once ball data and an executed 6-DOF trajectory (a table-tennis trial)

@@ -5,10 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rskills.figures import FIGURES
-from rskills.figures import fig1, policy, video
+from rskills.figures import FIGURES, fig1, policy, video
 from rskills.figures.scene import Camera, Scene, trial_frames
-from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
+from rskills.figures.trials import last_test_trial, pick_trial, recorded_indices, recorded_trial
 
 
 def test_a_recorded_trial_is_read_back_from_its_records(play_run):
@@ -24,6 +23,7 @@ def test_a_recorded_trial_is_read_back_from_its_records(play_run):
     np.testing.assert_allclose(trial.joints_at(trial.t[3:5]), trial.q[3:5])
     with pytest.raises(LookupError, match="no trial"):
         recorded_trial(play_run, 10_000)
+    assert last_test_trial(play_run) == max(r.index for r in trials if r.outcome["test"] and r.outcome["executed"])
 
 
 def test_fig1_is_a_filmstrip_of_the_logged_swing(play_run):
@@ -83,6 +83,7 @@ def test_the_replay_has_trial_timelines_the_arm_and_the_camera(play_run, tmp_pat
     chunks = list(RrdReader(out).stream())
     paths = {c.entity_path for c in chunks}
     assert {"/world/trial/executed/solids/capsule", "/world/trial/executed/solids/cylinder", "/camera/mujoco",
-            "/trajectories/trial/planned/hit/angle", "/metrics/epoch/test_success_rate", "/metrics/epoch/samples"} <= paths
+            "/trajectories/trial/planned/hit/angle", "/metrics/epoch/test_success_rate",
+            "/metrics/epoch/samples"} <= paths
     solids = next(c for c in chunks if c.entity_path.endswith("solids/capsule") and not c.is_static)
     assert {"time", "trial", "throw_time"} <= set(solids.timeline_names)

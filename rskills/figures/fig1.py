@@ -2,8 +2,8 @@
 
 A filmstrip of :data:`FRAMES` frames from the swing's start to the hit of the trial :func:`~rskills.figures.trials.
 pick_trial` chooses (the best successful test trial of the run's last epoch): the world the run used, posed by the
-logged executed joints and ball (nothing is simulated), with the ball's logged path drawn, solid up to each
-frame's time.
+logged executed joints and ball (nothing is simulated), the ball ringed by a translucent halo, with its logged path
+drawn, solid up to each frame's time.
 """
 
 from __future__ import annotations
@@ -43,6 +43,6 @@ def draw(readers: list[LogReader]) -> Figure:
     o = trial.outcome
     fig.suptitle(f"Fig. 1 — a logged swing ({reader.experiment} run, seed {reader.seed}, trial {trial.index}: "
                  f"test throw of epoch {o['epoch']}, {'success' if o['success'] else 'miss'}, cost "
-                 f"{o['cost']:.3f}); the ball's logged path in orange", fontsize=10)
+                 f"{o['cost']:.3f}); the ball ringed, its logged path in orange", fontsize=10)
     fig.tight_layout()
     return fig

@@ -26,6 +26,8 @@ FUTURE_RGBA = (1.0, 0.55, 0.1, 0.25)
 """... and after it (faint)."""
 PATH_WIDTH = 0.006
 """Radius [m] of the drawn path's segments."""
+HALO_RADIUS, HALO_RGBA = 0.045, (1.0, 0.85, 0.2, 0.35)
+"""The translucent halo [m] that marks the ball (radius 0.02 m) in a frame."""
 
 
 class RenderError(RuntimeError):
@@ -155,14 +157,20 @@ class Camera:
         for flag in (mujoco.mjtRndFlag.mjRND_SHADOW, mujoco.mjtRndFlag.mjRND_REFLECTION):
             self._renderer.scene.flags[flag] = shadows
 
-    def render(self, path: np.ndarray | None = None, upto: int | None = None) -> np.ndarray:
+    def render(self, path: np.ndarray | None = None, upto: int | None = None, mark: np.ndarray | None = None
+               ) -> np.ndarray:
         """The current pose as an RGB image (height, width, 3) uint8; ``path`` (K, 3) [m] is drawn as a tube,
-        solid for its first ``upto`` points and faint after (all solid if None)."""
+        solid for its first ``upto`` points and faint after (all solid if None); ``mark`` (3,) [m] gets a
+        translucent halo (the ball, a few pixels wide otherwise)."""
         r = self._renderer
         r.update_scene(self.scene.data, camera=self._camera)
         if path is not None and len(path) > 1:
             upto = len(path) if upto is None else upto
             _add_path(r.scene, np.asarray(path, dtype=float), upto)
+        if mark is not None and r.scene.ngeom < r.scene.maxgeom:
+            mujoco.mjv_initGeom(r.scene.geoms[r.scene.ngeom], mujoco.mjtGeom.mjGEOM_SPHERE, np.full(3, HALO_RADIUS),
+                                np.asarray(mark, dtype=float), np.eye(3).ravel(), np.array(HALO_RGBA, np.float32))
+            r.scene.ngeom += 1
         return r.render().copy()
 
     def close(self) -> None:
@@ -189,11 +197,11 @@ def _add_path(scn: mujoco.MjvScene, path: np.ndarray, upto: int) -> None:
 
 def trial_frames(scene: Scene, camera: Camera, trial, times: np.ndarray) -> list[np.ndarray]:
     """Rendered frames of a :class:`~rskills.figures.trials.RecordedTrial` at ``times`` (N,) [s since the throw]:
-    the arm at its executed joints, the ball where it was, its logged path solid up to that time."""
+    the arm at its executed joints, the ball where it was (with a halo), its logged path solid up to that time."""
     qs, balls = trial.joints_at(times), trial.ball_at(times)
     frames = []
     for t, q, ball in zip(times, qs, balls):
         upto = int(np.searchsorted(trial.ball_t, t, side="right"))
         scene.pose(q, ball)
-        frames.append(camera.render(np.vstack([trial.ball[:upto], ball, trial.ball[upto:]]), upto + 1))
+        frames.append(camera.render(np.vstack([trial.ball[:upto], ball, trial.ball[upto:]]), upto + 1, mark=ball))
     return frames

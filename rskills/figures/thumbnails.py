@@ -12,17 +12,20 @@ from pathlib import Path
 
 WIDTH = 640
 """Thumbnail width [px]."""
+WIDE = {"fig1": 1400}
+"""Figures shown across the README's width (the filmstrip of Fig. 1), and their width [px]."""
 COLORS = 128
-"""Palette size of a thumbnail (adaptive, per image)."""
+"""Palette size of a thumbnail (adaptive, per image; 256 for a wide one, a rendering)."""
 
 
-def thumbnail(source: Path, target: Path, width: int = WIDTH) -> Path:
-    """Write ``source`` (PNG) scaled to ``width`` px wide, palette-quantised, to ``target``."""
+def thumbnail(source: Path, target: Path, width: int = WIDTH, colors: int = COLORS) -> Path:
+    """Write ``source`` (PNG) scaled to ``width`` px wide (never enlarged), palette-quantised, to ``target``."""
     from PIL import Image
 
     image = Image.open(source).convert("RGB")
+    width = min(width, image.width)
     height = round(image.height * width / image.width)
-    small = image.resize((width, height), Image.Resampling.LANCZOS).quantize(COLORS, dither=Image.Dither.NONE)
+    small = image.resize((width, height), Image.Resampling.LANCZOS).quantize(colors, dither=Image.Dither.NONE)
     target.parent.mkdir(parents=True, exist_ok=True)
     small.save(target, optimize=True)
     return target
@@ -39,5 +42,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"error: no figures in {source}: run `make figures` first", file=sys.stderr)
         return 2
     for figure in figures:
-        print(f"wrote {thumbnail(figure, out / figure.name)}")
+        wide = figure.stem in WIDE
+        path = thumbnail(figure, out / figure.name, WIDE.get(figure.stem, WIDTH), 256 if wide else COLORS)
+        print(f"wrote {path}")
     return 0

@@ -43,7 +43,7 @@ def test_frames_follow_the_logged_joints_not_a_simulation(play_run):
         scene.pose(trial.joints_at(trial.t_hit)[0], trial.ball_at(trial.t_hit)[0])
         upto = int(np.sum(trial.ball_t <= trial.t_hit))
         path = np.vstack([trial.ball[:upto], trial.ball_at(trial.t_hit), trial.ball[upto:]])
-        b = camera.render(path, upto + 1)
+        b = camera.render(path, upto + 1, mark=trial.ball_at(trial.t_hit)[0])
     assert np.array_equal(a, b)
     scene.pose(trial.joints_at(trial.t_hit)[0])
     hit = next(r for r in play_run.read("/trial/outcome") if r.index == trial.index).outcome

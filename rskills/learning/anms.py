@@ -126,7 +126,7 @@ def anms_naive(states, costs, budget: int) -> np.ndarray:
     Returns
     -------
     ndarray of int, shape (min(budget, n),)
-        Indices into ``states``, in selection order (largest radius first).
+        Indices into ``states``, in selection order (largest radius first); empty for n = 0.
 
     Raises
     ------
@@ -204,9 +204,11 @@ def anms_radii(states, costs) -> np.ndarray:
     Returns
     -------
     ndarray, shape (n,)
-        Distance to the nearest sample earlier in cost order; ∞ for the first one.
+        Distance to the nearest sample earlier in cost order; ∞ for the first one (empty for n = 0).
     """
     X, c, _ = _inputs(states, costs, 1)
+    if X.shape[0] == 0:
+        return np.empty(0)
     order = cost_order(c)
     radii = np.empty(X.shape[0])
     radii[order] = _ranked_radii(X[order])
@@ -235,7 +237,8 @@ def anms(states, costs, budget: int) -> np.ndarray:
     Returns
     -------
     ndarray of int, shape (min(budget, n),)
-        Indices into ``states``, in selection order (largest radius first; ties as in the module docstring).
+        Indices into ``states``, in selection order (largest radius first; ties as in the module docstring);
+        empty for n = 0, as from :func:`anms_naive`.
 
     Raises
     ------
@@ -244,6 +247,8 @@ def anms(states, costs, budget: int) -> np.ndarray:
     """
     X, c, budget = _inputs(states, costs, budget)
     n = X.shape[0]
+    if n == 0:
+        return np.empty(0, dtype=np.intp)
     order = cost_order(c)
     P = X[order]
     prefix = max(PREFIX_PER_BUDGET * budget, PREFIX_MIN)

@@ -28,6 +28,7 @@ from rskills.learning._validation import (
     finite_vector,
     jittered_cholesky,
     non_negative,
+    positive,
 )
 from rskills.learning.kernels import Kernel
 
@@ -147,7 +148,9 @@ class CrKR:
         One kernel shared by every output (one factorisation, one triangular solve per state for all
         outputs), or one kernel per output, as in the thesis's code (then G = ``len(kernels)``).
     lam : float
-        λ ≥ 0, the exploration/exploitation trade-off that scales the costs (Algorithm 1).
+        λ > 0, the exploration/exploitation trade-off that scales the costs (Algorithm 1). λ = 0 is refused:
+        the costs would drop out of ``K + λC``, leaving a noise-free kernel interpolation that only the jitter
+        keeps factorisable, and no longer cost-regularised.
     variance : {"thesis", "kober"}
         ``"thesis"``: ``σ² = k(s,s) - kᵀ(K + λC)⁻¹k`` as in Algorithm 1; ``"kober"`` adds ``+λ``.
     bounds : array_like, shape (G, 2), optional
@@ -158,6 +161,12 @@ class CrKR:
         (to a cap) if a factorisation fails, after which ``add`` keeps the raised value until the next ``fit``.
     n_outputs : int, optional
         G, when neither the kernels nor ``bounds`` give it and the prior is wanted before any sample.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: a ``lam`` that is not finite and > 0, a negative ``jitter``, an unknown
+        ``variance``, or inconsistent numbers of outputs.
     """
 
     def __init__(self, kernels: Kernel | Sequence[Kernel], lam: float = 0.01, variance: str = "thesis",
@@ -175,7 +184,7 @@ class CrKR:
                     raise TypeError(f"kernels[{g}] must be a Kernel, got {type(kernel).__name__}")
         if variance not in VARIANCES:
             raise ValueError(f"variance must be one of {VARIANCES}, got {variance!r}")
-        self.lam = non_negative("lam", lam)
+        self.lam = positive("lam", lam)
         self.variance = variance
         self.jitter = non_negative("jitter", jitter)
         sizes = {} if self.shared else {"one kernel per output": len(self.kernels)}

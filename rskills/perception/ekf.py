@@ -4,6 +4,7 @@ validation gate, resets, a line-fit initialisation and bounce-aware prediction."
 from __future__ import annotations
 
 import math
+import numbers
 from collections import deque
 from enum import StrEnum
 
@@ -85,6 +86,24 @@ def _hjacobian(x: np.ndarray) -> np.ndarray:
     return H
 
 
+def _count(name: str, value, minimum: int) -> int:
+    """``value`` as an int ≥ ``minimum`` (a float such as 2.5, or a bool, is refused), else ValueError."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
+        raise ValueError(f"{name} must be an integer >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def _stds(name: str, value, size: int, zero_allowed: bool) -> np.ndarray:
+    """Standard deviations ``value`` (a scalar or shape (size,)) as a finite array (size,) > 0 (or ≥ 0)."""
+    try:
+        std = np.broadcast_to(np.asarray(value, dtype=float), (size,))
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number or an array of shape ({size},), got {value!r}") from None
+    if not np.all(np.isfinite(std)) or np.any(std < 0 if zero_allowed else std <= 0):
+        raise ValueError(f"{name} must be finite and {'>=' if zero_allowed else '>'} 0, got {value!r}")
+    return std
+
+
 class BallEKF:
     """Track a ball from timestamped position measurements.
 
@@ -97,18 +116,18 @@ class BallEKF:
     dt : float
         Longest model step [s]; a longer gap between measurements is split into equal steps ≤ ``dt``.
     measurement_std : float or array_like, shape (3,)
-        Measurement noise R = diag(std²) [m] (default 2 mm, the default of ``MotionCapture``; the thesis
-        used 1 mm).
+        Measurement noise R = diag(std²) [m], each > 0 (R is inverted; default 2 mm, the default of
+        ``MotionCapture``; the thesis used 1 mm).
     process_std : float or array_like, shape (6,)
-        Process noise Q = diag(std²) per step of ``dt`` (scaled by the step's length) [m, m/s]
+        Process noise Q = diag(std²) per step of ``dt`` (scaled by the step's length) [m, m/s], each ≥ 0
         (thesis: 1e-3).
     gate : float
         Threshold on the squared Mahalanobis distance of the innovation (default ``GATE_CHI2``;
         ``GATE_THESIS`` is the thesis's 100²).
     max_rejections : int
-        Reset after more than this many rejections in a row (thesis: 4).
+        Reset after more than this many rejections in a row (thesis: 4), ≥ 0.
     init_samples : int
-        Measurements for the line-fit initialisation (thesis: 5), ≥ 2.
+        Measurements for the line-fit initialisation (thesis: 5), an integer ≥ 2.
     table : Table or None
         Bounce surface in the tracker's frame (default ``DEFAULT_TABLE``); ``None`` for no bounces.
     gravity, drag : float
@@ -121,6 +140,13 @@ class BallEKF:
     bounce_std : float
         Extra velocity process noise [m/s] added in a step with a bounce: the reflection model ignores the spin
         and friction of the contact, so the filter should trust it less there (0 = the thesis's model).
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: a ``dt`` or ``gate`` not > 0, a ``measurement_std`` not finite and > 0 (or not of
+        shape (3,)), a ``process_std`` not finite and ≥ 0, a ``bounce_std`` < 0, an ``init_samples`` that is not
+        an integer ≥ 2 or a ``max_rejections`` that is not an integer ≥ 0.
     """
 
     def __init__(self, *, dt: float = DT, measurement_std=0.002, process_std=1e-3, gate: float = GATE_CHI2,
@@ -131,9 +157,8 @@ class BallEKF:
             raise ValueError(f"dt must be > 0, got {dt}")
         if not gate > 0:
             raise ValueError(f"gate must be > 0, got {gate}")
-        if init_samples < 2 or max_rejections < 0:
-            raise ValueError(f"need init_samples >= 2 and max_rejections >= 0, got {init_samples}, "
-                             f"{max_rejections}")
+        init_samples, max_rejections = _count("init_samples", init_samples, 2), _count("max_rejections",
+                                                                                   max_rejections, 0)
         self.dt, self.gate, self.max_rejections, self.init_samples = dt, gate, max_rejections, init_samples
         self.table = table
         if scheme not in SCHEMES:
@@ -142,8 +167,8 @@ class BallEKF:
         if not bounce_std >= 0:
             raise ValueError(f"bounce_std must be >= 0, got {bounce_std}")
         self.Q_bounce = np.diag([0.0, 0.0, 0.0] + [bounce_std**2] * 3)
-        self.R = np.diag(np.broadcast_to(np.asarray(measurement_std, dtype=float) ** 2, (3,)))
-        self.Q = np.diag(np.broadcast_to(np.asarray(process_std, dtype=float) ** 2, (6,)))
+        self.R = np.diag(_stds("measurement_std", measurement_std, 3, zero_allowed=False) ** 2)
+        self.Q = np.diag(_stds("process_std", process_std, 6, zero_allowed=True) ** 2)
         self._R_inv = np.linalg.inv(self.R)
         self._kf = _Filter(dim_x=6, dim_z=3)
         self._kf.R = self.R.copy()

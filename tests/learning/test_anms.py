@@ -107,6 +107,17 @@ def test_incremental_duplicates_and_new_best():
 
 
 @pytest.mark.parametrize("fn", [anms, anms_naive])
+def test_zero_samples_select_nothing(fn):
+    selected = fn(np.empty((0, 4)), np.empty(0), 5)
+    assert selected.shape == (0,) and selected.dtype.kind == "i"
+
+
+def test_zero_samples_have_no_radii():
+    radii = anms_radii(np.empty((0, 4)), np.empty(0))
+    assert radii.shape == (0,) and radii.dtype == float
+
+
+@pytest.mark.parametrize("fn", [anms, anms_naive])
 def test_bad_input(fn):
     good = np.zeros((3, 2)), np.ones(3)
     with pytest.raises(ValueError, match="sample 1"):

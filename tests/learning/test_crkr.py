@@ -180,7 +180,7 @@ def test_sample_respects_bounds_and_is_reproducible():
 
 
 def test_sample_without_variance_is_the_clipped_mean():
-    model = CrKR(SHARED, lam=0.0, bounds=np.tile([-0.1, 0.1], (G, 1))).fit(S, GAMMA, np.zeros(60))
+    model = CrKR(SHARED, lam=LAM, bounds=np.tile([-0.1, 0.1], (G, 1))).fit(S, GAMMA, np.zeros(60))
     draw = model.sample(S[3], np.random.default_rng(0))
     np.testing.assert_allclose(draw, np.clip(model.predict(S[3]), -0.1, 0.1), atol=1e-3)
 
@@ -237,8 +237,9 @@ def test_bad_input_names_the_sample():
 def test_bad_constructor_arguments():
     with pytest.raises(ValueError, match="variance must be one of"):
         CrKR(SHARED, variance="gp")
-    with pytest.raises(ValueError, match="lam"):
-        CrKR(SHARED, lam=-1.0)
+    for lam in (-1.0, 0.0, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="lam must be finite and > 0"):
+            CrKR(SHARED, lam=lam)
     with pytest.raises(ValueError, match="output 1"):
         CrKR(SHARED, bounds=[[0.0, 1.0], [1.0, 0.0]])
     with pytest.raises(ValueError, match="inconsistent numbers of outputs"):

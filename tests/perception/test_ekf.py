@@ -195,6 +195,27 @@ def test_bad_parameters():
         BallEKF(gate=0.0)
 
 
+@pytest.mark.parametrize(("arguments", "message"), [
+    ({"measurement_std": 0.0}, r"measurement_std must be finite and > 0, got 0\.0"),
+    ({"measurement_std": -0.002}, r"measurement_std must be finite and > 0, got -0\.002"),
+    ({"measurement_std": [0.002, 0.0, 0.002]}, "measurement_std must be finite and > 0"),
+    ({"measurement_std": [0.002, 0.002]}, r"measurement_std must be a number or an array of shape \(3,\)"),
+    ({"process_std": -1e-3}, "process_std must be finite and >= 0"),
+    ({"process_std": float("nan")}, "process_std must be finite and >= 0"),
+    ({"init_samples": 2.5}, "init_samples must be an integer >= 2, got 2.5"),
+    ({"init_samples": 1}, "init_samples must be an integer >= 2, got 1"),
+    ({"init_samples": True}, "init_samples must be an integer >= 2, got True"),
+    ({"max_rejections": -1}, "max_rejections must be an integer >= 0, got -1"),
+])
+def test_bad_noise_and_counts_name_the_argument(arguments, message):
+    with pytest.raises(ValueError, match=message):
+        BallEKF(**arguments)
+
+
+def test_a_zero_process_noise_is_allowed():
+    assert np.all(BallEKF(process_std=0.0).Q == 0)
+
+
 def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
     from rskills.perception import BallEKF, Table
 

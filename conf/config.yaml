@@ -14,6 +14,10 @@ seed: 0
 run_name: default
 
 hydra:
+  callbacks:
+    # every value's range and each schema's cross-field rules, before the run directory exists (experiments/validate.py)
+    validate:
+      _target_: experiments.validate.ValidateAtStart
   run:
     dir: results/runs/${experiment.name}/${run_name}
   sweep:

@@ -1,17 +1,26 @@
 """Run one experiment: ``python -m experiments.run experiment=fig4 [overrides...]`` (``-m`` for a sweep).
 
-The config is composed and checked against the schemas in ``experiments/schema.py`` before anything runs. The
-run writes ``log.mcap`` (and ``config.yaml``, the resolved config) to
-``results/runs/<experiment>/<run_name>/``, or one sub-directory per job of a sweep.
+The config is composed and checked against the schemas in ``experiments/schema.py`` (types, unknown keys, choices),
+then validated (:func:`experiments.validate.validate`: ranges and cross-field rules) by a Hydra callback before
+Hydra creates the run directory: a bad config prints one line naming the key, the value and the rule and exits
+with code 1, having written nothing. The run writes ``log.mcap`` (and ``config.yaml``, the resolved config, and
+``status``) to ``results/runs/<experiment>/<run_name>/``, or one sub-directory per job of a sweep.
 
-Runs of the kinds in :data:`RESUMABLE` with ``experiment.resume`` (the default) resume: a finished run (``done``)
-is skipped, an interrupted one continues from its last completed epoch (:mod:`experiments.checkpoint`).
+``status`` holds ``running`` while the run goes, then ``complete``, ``interrupted: <signal>`` (Ctrl-C or SIGTERM:
+the log is finished and readable) or ``failed: <error>``. A rerun in a directory whose run did not complete says
+what it does: runs of the kinds in :data:`RESUMABLE` with ``experiment.resume`` (the default) resume (a finished
+run, ``done``, is skipped; an interrupted one continues from its last completed epoch, :mod:`experiments.checkpoint`);
+the others are redone from the start.
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
-from collections.abc import Callable
+import signal
+import sys
+import threading
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import hydra
@@ -19,11 +28,8 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from experiments import checkpoint, decision, imitation, learning, schema, striker, tracking
-from rskills.learning.crkr import VARIANCES
-from rskills.learning.sparsification import SCHEMES
+from experiments import checkpoint, imitation, learning, schema, striker, tracking, validate
 from rskills.logs import Recorder
-from rskills.sim import robots
 from rskills.sim.robots import RobotSpec
 
 log = logging.getLogger(__name__)
@@ -35,68 +41,75 @@ RUNNERS: dict[str, Callable[[DictConfig, Recorder, np.random.Generator], None]] 
     "tracking": tracking.run,
     "striker": striker.run,
 }
+assert set(RUNNERS) == set(validate.KINDS), "every experiment kind has a runner and a schema"
 RESUMABLE = frozenset({"striker"})
 """Kinds whose runner checkpoints every epoch: it takes a ``checkpoint.RunDirectory`` as a fourth argument."""
-
-SIMULATED_KINDS = frozenset({"tracking", "striker"})
-"""Kinds whose runner simulates the arm: they build ``Simulator(robot=...)`` from the config's robot, which must
-have a simulated body and six joints (the simulator's arms, and the striker's 13-D output)."""
-ONE_JOINT_KINDS = frozenset({"imitation"})
-"""Kinds that plan a single joint."""
+STATUS = "status"
+"""The run directory's status file (module docstring)."""
 
 schema.register()
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C's KeyboardInterrupt so that the run stops the same way: its log is finished."""
+
+
+@contextlib.contextmanager
+def interrupts_stop_the_run() -> Iterator[None]:
+    """While inside, SIGTERM raises :class:`Terminated` (SIGINT raises KeyboardInterrupt as always).
+
+    Only the main thread can take signals; elsewhere (a launcher's worker thread) this does nothing.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def terminate(signum, frame):
+        raise Terminated(f"signal {signal.Signals(signum).name}")
+
+    previous = signal.signal(signal.SIGTERM, terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def check_config(cfg: DictConfig) -> RobotSpec:
-    """Start-up checks beyond the schema's types; returns the run's robot (:func:`schema.robot_spec`).
+    """:func:`experiments.validate.validate` (kept under this name for callers); returns the run's robot.
 
     Raises
     ------
-    ValueError
-        For an unknown experiment kind, a bad robot config (see :func:`schema.robot_spec`), a robot the kind
-        cannot use (a simulated kind needs a robot with a simulated body and six joints; an imitation a 1-joint
-        robot), or a choice its runner looks up by name that does not exist (a gate, a scheme, a variance).
+    experiments.validate.ConfigError
+        A ValueError naming the key, the value and the rule.
     """
-    exp, kind = cfg.experiment, cfg.experiment.kind
-    where = f"experiment {exp.name} (kind {kind})"
-    if kind not in RUNNERS:
-        raise ValueError(f"experiment {exp.name}: unknown kind {kind!r}; known: {sorted(RUNNERS)}")
-    robot = schema.robot_spec(cfg.robot)
-    if kind in SIMULATED_KINDS:
-        simulated = sorted(name for name, spec in robots.ROBOTS.items() if spec.simulated)
-        if not robot.simulated:
-            raise ValueError(f"{where} simulates the arm, but robot {robot.name} has no simulated body; use one of "
-                             f"{simulated}")
-        if robot.dofs != 6:
-            raise ValueError(f"{where} needs a 6-joint arm (the simulator's arms; the striker's 13-D output), but "
-                             f"robot {robot.name} has {robot.dofs}; use one of {simulated}")
-    if kind in ONE_JOINT_KINDS and robot.dofs != 1:
-        raise ValueError(f"{where} plans a single joint; robot {robot.name} has {robot.dofs} (use robot=one_dof)")
-    choices = {"learner.variance": ([cfg.learner.variance], VARIANCES)}
-    if kind == "tracking":
-        choices["experiment.gates"] = (exp.gates, tuple(tracking.GATES))
-    if kind == "sparsification":
-        choices["experiment.schemes"] = (exp.schemes, ("full", *SCHEMES))
-    if kind == "striker":
-        choices["learner.sparsification"] = ([cfg.learner.sparsification], ("none", *SCHEMES))
-        choices["experiment.state_source"] = ([exp.state_source], tuple(decision.SOURCES))
-        choices["experiment.demo_selection"] = ([exp.demo_selection], striker.DEMO_SELECTIONS)
-        choices["experiment.kernel"] = ([exp.kernel], striker.KERNELS)
-    for key, (values, known) in choices.items():
-        unknown = [v for v in values if v not in known]
-        if unknown:
-            raise ValueError(f"{where}: unknown {key} {unknown}; known: {list(known)}")
-    return robot
+    return validate.validate(cfg)
+
+
+def _stopped(error: BaseException) -> str:
+    """The status of a run stopped by ``error``."""
+    if isinstance(error, Terminated):
+        return "interrupted: SIGTERM"
+    if isinstance(error, KeyboardInterrupt):
+        return "interrupted: SIGINT"
+    return f"failed: {type(error).__name__}: {error}".splitlines()[0]
+
+
+def _previous_status(out_dir: Path) -> str | None:
+    path = out_dir / STATUS
+    return path.read_text().strip() if path.is_file() else None
 
 
 def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
-    """Run ``cfg.experiment`` and write its log and resolved config to ``out_dir``; returns the log's path.
+    """Run ``cfg.experiment`` and write its log, resolved config and status to ``out_dir``; returns the log's path.
 
-    The config is checked first (:func:`check_config`): a bad one raises before anything is written.
+    The config is validated first (:func:`check_config`): a bad one raises before anything is written. SIGTERM
+    stops the run like Ctrl-C (:func:`interrupts_stop_the_run`); either leaves a finished log and the status
+    ``interrupted: SIG...`` and propagates.
     """
     kind = cfg.experiment.kind
     check_config(cfg)
     path = out_dir / "log.mcap"
+    previous = _previous_status(out_dir)
     run_dir = checkpoint.RunDirectory(out_dir, cfg) if kind in RESUMABLE else None
     if run_dir is not None:
         if not cfg.experiment.resume:
@@ -106,20 +119,42 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
             return path
         else:
             run_dir.prepare()
+    if previous is not None and previous != "complete":
+        if run_dir is not None and run_dir.resumed is not None:
+            how = f"resuming it after epoch {run_dir.resumed.state.get('epoch')}"
+        elif run_dir is not None and cfg.experiment.resume:
+            how = "redoing it from the start (no completed epoch to resume from)"
+        elif run_dir is not None:
+            how = "redoing it from the start (experiment.resume=false)"
+        else:
+            how = f"redoing it from the start ({kind} runs do not resume)"
+        log.warning("%s: the previous run here did not complete (%s); %s", out_dir, previous, how)
     out_dir.mkdir(parents=True, exist_ok=True)
+    status = out_dir / STATUS
+    status.write_text("running\n")
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     recorder = Recorder if run_dir is None else checkpoint.CountingRecorder
-    with recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
-                  rerun=cfg.logging.rerun.value, chunk_size=cfg.logging.chunk_size,
-                  compression=cfg.logging.compression) as rec:
-        if run_dir is None:
-            RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
-        else:
-            run_dir.start(rec)
-            RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed), run_dir)
+    try:
+        with interrupts_stop_the_run(), \
+                recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
+                         rerun=cfg.logging.rerun.value, rerun_addr=cfg.logging.rerun_addr,
+                         chunk_size=cfg.logging.chunk_size, compression=str(cfg.logging.compression)) as rec:
+            if run_dir is None:
+                RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
+            else:
+                run_dir.start(rec)
+                RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed), run_dir)
+    except BaseException as error:
+        status.write_text(_stopped(error) + "\n")
+        if isinstance(error, KeyboardInterrupt):
+            log.warning("%s: %s; the log is finished and readable (%s); rerun the same command to %s", out_dir,
+                        _stopped(error), path, "resume it" if run_dir is not None and cfg.experiment.resume
+                        else "redo it")
+        raise
     if run_dir is not None:
         run_dir.finish()
+    status.write_text("complete\n")
     log.info("wrote %s", path)
     return path
 
@@ -129,5 +164,17 @@ def main(cfg: DictConfig) -> None:
     run_experiment(cfg, Path(HydraConfig.get().runtime.output_dir))
 
 
+def cli() -> int:
+    """The command line: :func:`main`, with an interrupt ending in one line and the shell's exit code for it."""
+    try:
+        main()
+    except KeyboardInterrupt as interrupt:
+        signum = signal.SIGTERM if isinstance(interrupt, Terminated) else signal.SIGINT
+        print(f"experiments.run: stopped by {signum.name}; the run's log is finished and its status says "
+              f"'interrupted' (rerun the command to resume or redo it)", file=sys.stderr)
+        return 128 + signum
+    return 0
+
+
 if __name__ == "__main__":
-    main()
+    sys.exit(cli())

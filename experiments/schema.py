@@ -1,24 +1,124 @@
 """Structured configs: the typed schema every YAML file in ``conf/`` is checked against at start-up.
 
-A wrong type (``learner.lam=abc``) or an unknown key (``primitive.foo=1``) fails when Hydra composes the config,
-before any work starts. Each experiment YAML is a global-package file that puts the schema of its kind at
-``experiment`` (``defaults: [/schema/imitation@experiment]``) and may choose other groups for itself
-(``override /learner: toy``).
+A wrong type (``learner.lam=abc``), an unknown key (``primitive.foo=1``) or a choice that does not exist
+(``logging.compression=foo``: every choice is an Enum) fails when Hydra composes the config. What types cannot
+say is in each field's metadata: the range of every size and rate (:func:`ranged`, a :class:`Range`), checked
+with each schema's cross-field rules by :func:`experiments.validate.validate` before anything is written. Each
+experiment YAML is a global-package file that puts the schema of its kind at ``experiment``
+(``defaults: [/schema/imitation@experiment]``) and may choose other groups for itself (``override /learner: toy``).
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
-from enum import Enum
+from enum import Enum, StrEnum
 from typing import Any
 
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
+from rskills.learning.crkr import VARIANCES
+from rskills.learning.sparsification import SCHEMES
+from rskills.logs.recorder import COMPRESSIONS
+from rskills.logs.viewer import DEFAULT_ADDRESS
 from rskills.sim.robots import RobotSpec, get_robot
 
 
+def choices(name: str, values) -> type[StrEnum]:
+    """An Enum whose members' names are their values (``"nguyen-tuong"`` included), so that a member equals, hashes
+    and prints as the string a runner compares it with."""
+    return StrEnum(name, [(value, value) for value in values])
+
+
+Compression = choices("Compression", COMPRESSIONS)
+"""``logging.compression``: MCAP chunk compression (``rskills.logs.Recorder``)."""
+Variance = choices("Variance", VARIANCES)
+"""``learner.variance``: CrKR's variance (``rskills.learning.CrKR``)."""
+Sparsification = choices("Sparsification", ("none", *SCHEMES))
+"""``learner.sparsification``: the subset CrKR regresses on, or none (``rskills.learning.SparseCrKR``)."""
+StudyScheme = choices("StudyScheme", ("full", *SCHEMES))
+"""``experiment.schemes`` of the sparsification study: full CrKR or a subset scheme."""
+StudyTask = choices("StudyTask", ("toy1d", "synthetic6d"))
+"""``experiment.tasks`` of the sparsification study (``rskills.learning.tasks``)."""
+Gate = choices("Gate", ("chi2", "thesis", "none"))
+"""The EKF's validation gate by name (``experiments.tracking.GATES``)."""
+StateSource = choices("StateSource", ("launch", "ekf"))
+"""``experiment.state_source`` of the striker (``experiments.decision.SOURCES``)."""
+Kernel = choices("Kernel", ("thesis", "launch"))
+"""``experiment.kernel`` of the striker (``experiments.striker.KERNELS``)."""
+DemoSelection = choices("DemoSelection", ("spread", "random"))
+"""``experiment.demo_selection`` of the striker (``experiments.striker.DEMO_SELECTIONS``)."""
+LearnerName = choices("LearnerName", ("crkr",))
+TrackerName = choices("TrackerName", ("ekf",))
+
+
+@dataclass(frozen=True)
+class Range:
+    """The interval a number (or every number of a list) must lie in, and a list's length.
+
+    ``low``/``high`` are inclusive unless ``low_open``/``high_open``; a number must also be finite. ``None`` (an
+    optional field left unset) is always allowed. ``why`` ends the error message.
+    """
+
+    low: float = -math.inf
+    high: float = math.inf
+    low_open: bool = False
+    high_open: bool = False
+    why: str = ""
+    length: int | None = None
+    min_length: int = 0
+
+    def rule(self) -> str:
+        """The rule in words, e.g. ``must be in [0, 1)``."""
+        if math.isinf(self.low) and math.isinf(self.high):
+            text = "must be a finite number"
+        elif math.isinf(self.high):
+            text = f"must be {'>' if self.low_open else '>='} {self.low:g}"
+        elif math.isinf(self.low):
+            text = f"must be {'<' if self.high_open else '<='} {self.high:g}"
+        else:
+            text = (f"must be in {'(' if self.low_open else '['}{self.low:g}, {self.high:g}"
+                    f"{')' if self.high_open else ']'}")
+        return text + (f" ({self.why})" if self.why else "")
+
+    def problem(self, value: Any) -> str | None:
+        """What is wrong with ``value`` (None if nothing)."""
+        if isinstance(value, list):
+            if self.length is not None and len(value) != self.length:
+                return f"must have {self.length} values, got {len(value)}" + (f" ({self.why})" if self.why else "")
+            if len(value) < self.min_length:
+                return f"must have at least {self.min_length} value{'s' * (self.min_length > 1)}"
+            bad = [v for v in value if self.problem(v) is not None]
+            return None if not bad else f"{self.rule()}, every value; {bad[0]!r} is not"
+        if value is None or isinstance(value, bool) or not isinstance(value, int | float):
+            return None
+        inside = (self.low < value if self.low_open else self.low <= value) and \
+            (value < self.high if self.high_open else value <= self.high)
+        return None if math.isfinite(value) and inside else self.rule()
+
+
+def ranged(default: Any = MISSING, *, ge: float | None = None, gt: float | None = None, le: float | None = None,
+           lt: float | None = None, why: str = "", length: int | None = None, min_length: int = 0) -> Any:
+    """A dataclass field with ``default`` (a list gets a factory) and its :class:`Range` in the metadata."""
+    if (ge is not None and gt is not None) or (le is not None and lt is not None):
+        raise ValueError("give at most one lower (ge, gt) and one upper (le, lt) bound")
+    low = ge if ge is not None else gt if gt is not None else -math.inf
+    high = le if le is not None else lt if lt is not None else math.inf
+    metadata = {"range": Range(low, high, gt is not None, lt is not None, why, length, min_length)}
+    if isinstance(default, list):
+        return field(default_factory=lambda: list(default), metadata=metadata)
+    return field(default=default, metadata=metadata)
+
+
+def range_of(schema: type, name: str) -> Range | None:
+    """The :class:`Range` of field ``name`` of the dataclass ``schema`` (None if it has none)."""
+    return schema.__dataclass_fields__[name].metadata.get("range")
+
+
 class RerunMode(Enum):
+    """``logging.rerun``: no Rerun, a live viewer at ``logging.rerun_addr``, or a ``log.rrd`` file."""
+
     off = "off"
     live = "live"
     file = "file"
@@ -28,35 +128,35 @@ class RerunMode(Enum):
 class SmoothingConfig:
     """Savitzky–Golay smoothing of demonstrations; ``window: null`` differentiates the raw positions."""
 
-    window: int | None = 201
-    order: int = 5
+    window: int | None = ranged(201, ge=3, why="samples, odd and above the order")
+    order: int = ranged(5, ge=0)
 
 
 @dataclass
 class QPMPConfig:
-    n_basis: int = 100
+    n_basis: int = ranged(100, ge=2, why="a basis needs two Gaussians")
     lazy: bool = True
-    neighbourhood: int = 2
-    accel_off_fraction: float = 0.0
+    neighbourhood: int = ranged(2, ge=0, why="samples added beside a violated one")
+    accel_off_fraction: float = ranged(0.0, ge=0.0, lt=1.0, why="final fraction of the movement")
 
 
 @dataclass
 class DMPConfig:
-    n_basis: int = 100
-    alpha_y: float = 15.0
-    alpha_z: float = 4.0
+    n_basis: int = ranged(100, ge=2, why="a basis needs two Gaussians")
+    alpha_y: float = ranged(15.0, gt=0.0)
+    alpha_z: float = ranged(4.0, gt=0.0)
 
 
 @dataclass
 class ControllerConfig:
     """Tracking controller of eq. 19; ``beta = alpha / 4``."""
 
-    alpha: float = 15.0
+    alpha: float = ranged(15.0, gt=0.0, why="the controller's gain, 1/s")
 
 
 @dataclass
 class PrimitiveConfig:
-    dt: float = 0.001
+    dt: float = ranged(0.001, gt=0.0, le=0.1, why="s, the sample step")
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     qpmp: QPMPConfig = field(default_factory=QPMPConfig)
     dmp: DMPConfig = field(default_factory=DMPConfig)
@@ -72,8 +172,8 @@ class RobotConfig:
     library's ``RobotSpec`` and checks it (``experiments.run`` does so at start-up).
     """
 
-    name: str = MISSING
-    dofs: int | None = None
+    name: str = MISSING  # a str, not an Enum: the registry is open (checked by robot_spec at start-up)
+    dofs: int | None = ranged(None, ge=1)
     q_min: list[float] | None = None
     q_max: list[float] | None = None
     qd_max: list[float] | None = None
@@ -102,46 +202,54 @@ def robot_spec(robot) -> RobotSpec:
 class LearnerConfig:
     """CrKR (Algorithm 1) with sparsification (Algorithm 2). ``lam`` is the thesis's λ."""
 
-    name: str = "crkr"
-    lam: float = 0.01
-    budget: int = 500
-    sparsification: str = "anms"
-    variance: str = "thesis"
+    name: LearnerName = LearnerName.crkr
+    lam: float = ranged(0.01, gt=0.0, why="λ = 0 drops the costs from CrKR")
+    budget: int = ranged(500, ge=1, why="samples regressed on")
+    sparsification: Sparsification = Sparsification.anms
+    variance: Variance = Variance.thesis
 
 
 @dataclass
 class TrackerConfig:
     """The ball EKF of Section VIII (reference-values.md §1); the gate and R are chosen per experiment."""
 
-    name: str = "ekf"
-    rate_hz: float = 120.0
-    process_noise: float = 1e-3
-    max_rejections: int = 4
+    name: TrackerName = TrackerName.ekf
+    rate_hz: float = ranged(120.0, gt=0.0, why="Hz, the model's step rate")
+    process_noise: float = ranged(1e-3, ge=0.0, why="m and m/s per step")
+    max_rejections: int = ranged(4, ge=0)
     # Ball–table velocity factors, measured on the simulator (the thesis's code: [0.73, 0.73, -0.92]).
-    restitution: list[float] = field(default_factory=lambda: [0.92, 0.92, -0.905])
-    bounce_std: float = 0.1  # m/s of extra velocity noise at a bounce (spin, friction); 0 = the thesis's model
+    restitution: list[float] = ranged([0.92, 0.92, -0.905], ge=-1.0, le=1.0, length=3,
+                                      why="ball-table velocity factors x, y, z")
+    bounce_std: float = ranged(0.1, ge=0.0, why="m/s")  # extra velocity noise at a bounce; 0 = the thesis's model
 
 
 @dataclass
 class LoggingConfig:
+    """What a run writes besides its MCAP log, and how.
+
+    ``rerun_addr`` is where the live viewer (``rerun: live``, started from the venv's ``rerun``) listens, as
+    ``host:port``; the default is this machine only (127.0.0.1).
+    """
+
     rerun: RerunMode = RerunMode.off
+    rerun_addr: str = DEFAULT_ADDRESS
     progress: bool = True
-    chunk_size: int = 1024 * 1024
-    compression: str = "lz4"  # MCAP chunk compression: "lz4", "zstd" or "none" (rskills.logs.Recorder)
+    chunk_size: int = ranged(1024 * 1024, ge=1024, why="bytes of an MCAP chunk")
+    compression: Compression = Compression.lz4  # MCAP chunk compression (rskills.logs.Recorder)
 
 
 @dataclass
 class ViaConfig:
-    time: float = MISSING
-    position: float | None = None
-    velocity: float | None = None
+    time: float = ranged(MISSING, gt=0.0, why="s, inside the movement")
+    position: float | None = ranged(None)
+    velocity: float | None = ranged(None)
 
 
 @dataclass
 class DisturbanceConfig:
-    start: float = MISSING
-    end: float = MISSING
-    acceleration: float = MISSING
+    start: float = ranged(MISSING, ge=0.0, why="s")
+    end: float = ranged(MISSING, gt=0.0, why="s")
+    acceleration: float = ranged(MISSING, why="rad/s²")
 
 
 @dataclass
@@ -154,18 +262,18 @@ class ImitationExperiment:
     name: str = MISSING
     kind: str = "imitation"
     description: str = ""
-    demo_noise: float = 0.0
+    demo_noise: float = ranged(0.0, ge=0.0, why="rad")
     compare_raw: bool = False
-    n_basis: int | None = None  # overrides primitive.qpmp.n_basis (Fig. 3 uses 30)
-    p0: float | None = None
-    v0: float | None = None
-    pf: float | None = None
-    vf: float | None = None
-    tf: float = 1.0
-    t_end: float | None = None
-    position_limit: float | None = None
+    n_basis: int | None = ranged(None, ge=2, why="overrides primitive.qpmp.n_basis (Fig. 3 uses 30)")
+    p0: float | None = ranged(None)
+    v0: float | None = ranged(None)
+    pf: float | None = ranged(None)
+    vf: float | None = ranged(None)
+    tf: float = ranged(1.0, gt=0.0, why="s, the new duration")
+    t_end: float | None = ranged(None, gt=0.0, why="s")
+    position_limit: float | None = ranged(None, gt=0.0, why="rad, symmetric")
     via: ViaConfig | None = None
-    sensor_noise: float = 0.0
+    sensor_noise: float = ranged(0.0, ge=0.0, why="relative")
     disturbance: DisturbanceConfig | None = None
 
 
@@ -181,13 +289,13 @@ class CrKRToyExperiment:
     name: str = MISSING
     kind: str = "crkr_toy"
     description: str = ""
-    frequency: float = 6.283185307179586
-    cost_scale: float = 10.0
-    signal_variance: float = 1.0
-    squared_lengthscale: float = 0.5
-    demo_state: float = 0.25
-    iterations: int = 5
-    grid: int = 201
+    frequency: float = ranged(6.283185307179586, gt=0.0, why="ω, rad per unit of s")
+    cost_scale: float = ranged(10.0, gt=0.0)
+    signal_variance: float = ranged(1.0, gt=0.0)
+    squared_lengthscale: float = ranged(0.5, gt=0.0)
+    demo_state: float = ranged(0.25, ge=0.0, le=1.0, why="s of the demonstration")
+    iterations: int = ranged(5, ge=0)
+    grid: int = ranged(201, ge=2, why="points the posterior is drawn at")
 
 
 @dataclass
@@ -197,16 +305,17 @@ class SparsificationExperiment:
     name: str = MISSING
     kind: str = "sparsification"
     description: str = ""
-    tasks: list[str] = field(default_factory=lambda: ["toy1d", "synthetic6d"])
-    schemes: list[str] = field(default_factory=lambda: ["full", "first", "nguyen-tuong", "anms"])
-    samples: int = 10_000
-    demonstrations: int = 5
-    full_limit: int = 3000
-    evaluate_every: int = 250
-    test_states: int = 200
-    outputs: int = 4
-    cost_width: float = 0.2
-    task_seed: int = 0  # the 6-D task's target function and test states; `seed` drives the learning
+    tasks: list[StudyTask] = ranged([StudyTask.toy1d, StudyTask.synthetic6d], min_length=1)
+    schemes: list[StudyScheme] = ranged([StudyScheme.full, StudyScheme.first, StudyScheme["nguyen-tuong"],
+                                         StudyScheme.anms], min_length=1)
+    samples: int = ranged(10_000, ge=2)
+    demonstrations: int = ranged(5, ge=1)
+    full_limit: int = ranged(3000, ge=2, why="samples at which full CrKR stops")
+    evaluate_every: int = ranged(250, ge=1)
+    test_states: int = ranged(200, ge=1)
+    outputs: int = ranged(4, ge=1)
+    cost_width: float = ranged(0.2, gt=0.0)
+    task_seed: int = ranged(0, ge=0)  # the 6-D task's target function and test states; `seed` drives the learning
 
 
 @dataclass
@@ -221,15 +330,15 @@ class TrackingExperiment:
     name: str = MISSING
     kind: str = "tracking"
     description: str = ""
-    throws: int = 1
-    duration: float = 1.8
-    horizon: float = 0.5
-    noise_stds: list[float] = field(default_factory=lambda: [0.002])
-    outlier_rates: list[float] = field(default_factory=lambda: [0.03])
-    gates: list[str] = field(default_factory=lambda: ["chi2"])
-    dropout_rate: float = 0.0
+    throws: int = ranged(1, ge=1)
+    duration: float = ranged(1.8, gt=0.0, why="s of flight")
+    horizon: float = ranged(0.5, gt=0.0, why="s predicted ahead")
+    noise_stds: list[float] = ranged([0.002], gt=0.0, min_length=1, why="m, the EKF inverts R")
+    outlier_rates: list[float] = ranged([0.03], ge=0.0, lt=1.0, min_length=1)
+    gates: list[Gate] = ranged([Gate.chi2], min_length=1)
+    dropout_rate: float = ranged(0.0, ge=0.0, lt=1.0)
     record_paths: bool = False  # log every look-ahead path (Fig. 11); off for the study
-    predict_every: int = 1  # predict ahead after every n-th frame (the study uses 3 for speed)
+    predict_every: int = ranged(1, ge=1)  # predict ahead after every n-th frame (the study uses 3 for speed)
 
 
 @dataclass
@@ -250,24 +359,24 @@ class StrikerExperiment:
     name: str = MISSING
     kind: str = "striker"
     description: str = ""
-    epochs: int = 25
-    train_throws: int = 50
-    test_throws: int = 50
-    demonstrations: int = 5
-    demo_selection: str = "spread"  # "spread" (farthest-point order over a pool of throws) or "random"
-    demo_pool: int = 200  # candidate throws drawn for "spread"
-    swing_duration: float = 0.5
-    t_hit_max: float = 1.0
-    state_source: str = "launch"  # "launch" (exact) or "ekf" (the tracker's estimate at decision_time)
-    decision_time: float = 0.075  # [s after the launch] for "ekf"; no swing starts before it
-    mocap_noise: float = 0.002  # [m] per axis, for "ekf"
-    mocap_outlier_rate: float = 0.03
-    mocap_dropout_rate: float = 0.0
-    tracker_gate: str = "chi2"  # "chi2", "thesis" or "none" (experiments.tracking.GATES)
-    kernel: str = "thesis"
+    epochs: int = ranged(25, ge=0, why="epoch 0 tests the demonstrations' policy")
+    train_throws: int = ranged(50, ge=0)
+    test_throws: int = ranged(50, ge=1, why="every epoch, 0 included, plays the test set")
+    demonstrations: int = ranged(5, ge=1)
+    demo_selection: DemoSelection = DemoSelection.spread  # farthest-point order over a pool, or as drawn
+    demo_pool: int = ranged(200, ge=1)  # candidate throws drawn for "spread"
+    swing_duration: float = ranged(0.5, gt=0.0, why="s")
+    t_hit_max: float = ranged(1.0, gt=0.0, why="s")
+    state_source: StateSource = StateSource.launch  # exact launch state, or the tracker's at decision_time
+    decision_time: float = ranged(0.075, ge=0.0, why="s after the launch")  # for "ekf"; no swing starts before it
+    mocap_noise: float = ranged(0.002, gt=0.0, why="m per axis, the EKF inverts R")
+    mocap_outlier_rate: float = ranged(0.03, ge=0.0, lt=1.0)
+    mocap_dropout_rate: float = ranged(0.0, ge=0.0, lt=1.0)
+    tracker_gate: Gate = Gate.chi2
+    kernel: Kernel = Kernel.thesis
     record_last_epoch: bool = True  # record the executed trials of the last epoch's test set
-    record_trials: int = 0  # also record every n-th trial (by index; 0: none)
-    record_every: int = 1  # thin recorded trajectories: every k-th executed control block and planned sample
+    record_trials: int = ranged(0, ge=0, why="record every n-th trial; 0: none")
+    record_every: int = ranged(1, ge=1, why="keep every k-th sample of a recorded trajectory")
     resume: bool = True  # continue an interrupted run from its last completed epoch; skip a finished one
 
 
@@ -279,7 +388,7 @@ class Config:
     learner: LearnerConfig = MISSING
     tracker: TrackerConfig = MISSING
     logging: LoggingConfig = MISSING
-    seed: int = 0
+    seed: int = ranged(0, ge=0, why="numpy seeds are non-negative")
     run_name: str = "default"
 
 

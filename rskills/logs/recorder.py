@@ -18,6 +18,7 @@ from mcap.writer import CompressionType, Writer
 from mcap_protobuf.schema import register_schema
 
 from . import messages as m
+from . import viewer
 from .errors import LogError
 from .foxglove import scene_update
 from .provenance import provenance
@@ -61,7 +62,8 @@ class Recorder:
 
     Message log and publish times are the ``time`` arguments (simulated s → ns), never the wall clock, so
     the same inputs give byte-identical messages. Use as a context manager; on an exception inside the
-    ``with`` block the file is still finished (and marked ``interrupted``).
+    ``with`` block the file is still finished, its ``run_end`` status ``interrupted: KeyboardInterrupt`` (or
+    another ``KeyboardInterrupt`` subclass: Ctrl-C, a signal) or ``failed: <error type>``.
 
     Parameters
     ----------
@@ -74,8 +76,11 @@ class Recorder:
     seed : int
         The run's seed.
     rerun : {"off", "live", "file"}
-        Also stream to a spawned Rerun viewer ("live"; falls back to "off" with a warning if it cannot
-        spawn), or to ``rrd_path`` ("file").
+        Also stream to a Rerun viewer at ``rerun_addr`` ("live": one already listening there, or the venv's
+        viewer started there, :mod:`rskills.logs.viewer`; falls back to "off" with a warning if there is none
+        and none can start, e.g. without a display), or to ``rrd_path`` ("file").
+    rerun_addr : str
+        ``"host:port"`` of the live viewer; the default listens on this machine only (127.0.0.1).
     rrd_path : str or Path, optional
         Rerun file for ``rerun="file"``; default ``path`` with suffix ``.rrd``.
     chunk_size : int
@@ -88,11 +93,13 @@ class Recorder:
 
     def __init__(self, path: str | Path, *, experiment: str, config: Mapping[str, Any], seed: int,
                  rerun: Literal["off", "live", "file"] = "off", rrd_path: str | Path | None = None,
-                 chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4") -> None:
+                 chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4",
+                 rerun_addr: str = viewer.DEFAULT_ADDRESS) -> None:
         if rerun not in ("off", "live", "file"):
             raise ValueError(f"Recorder: rerun must be 'off', 'live' or 'file', got {rerun!r}")
         if compression not in COMPRESSIONS:
             raise ValueError(f"Recorder: compression must be one of {list(COMPRESSIONS)}, got {compression!r}")
+        viewer.parse_address(rerun_addr)
         if not isinstance(config, Mapping):
             raise TypeError(f"Recorder: config must be a mapping, got {type(config).__name__}")
         self.path = Path(path)
@@ -110,10 +117,11 @@ class Recorder:
         self._view = self._rr = None
         self.rrd_path: Path | None = None
         if rerun != "off":
-            self._start_rerun(rerun, experiment, int(seed), rrd_path)
+            self._start_rerun(rerun, experiment, int(seed), rrd_path, rerun_addr)
 
     # ----------------------------------------------------------------- rerun
-    def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None) -> None:
+    def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
+                     address: str) -> None:
         import rerun as rr
 
         from .rerun_view import RerunView
@@ -121,7 +129,7 @@ class Recorder:
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":
-                rec.spawn()
+                viewer.spawn(rec, address)
             else:
                 self.rrd_path = Path(rrd_path) if rrd_path is not None else self.path.with_suffix(".rrd")
                 self.rrd_path.parent.mkdir(parents=True, exist_ok=True)
@@ -129,8 +137,9 @@ class Recorder:
         except Exception as e:  # the viewer is optional; the MCAP log is what matters
             if mode == "file":
                 raise
-            warnings.warn(f"Recorder: could not spawn a Rerun viewer ({e}); continuing without Rerun",
-                          RuntimeWarning, stacklevel=3)
+            warnings.warn(f"Recorder: no Rerun viewer at {address} ({e}); continuing without Rerun (the MCAP log "
+                          f"replays later: python -m rskills.logs.replay {self.path.parent})", RuntimeWarning,
+                          stacklevel=3)
             return
         self._rr, self._view = rec, RerunView(rec)
 
@@ -324,7 +333,11 @@ class Recorder:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        self.close("complete" if exc_type is None else f"interrupted: {exc_type.__name__}")
+        if exc_type is None:
+            self.close("complete")
+        else:
+            stopped = "interrupted" if issubclass(exc_type, KeyboardInterrupt) else "failed"
+            self.close(f"{stopped}: {exc_type.__name__}")
 
     def __del__(self) -> None:  # last resort: finish the file if the user forgot close()
         if getattr(self, "_closed", True) is False:

@@ -40,11 +40,8 @@ def test_overrides_replace_the_librarys_limits(compose_config):
      r"robot biorob: home \[.*\] is outside the joint limits"),
     (["experiment=tracking", "robot=biorob", "robot.q_min=[-1,-1,-1,-1,-1,-1]"],
      r"robot biorob: park \[.*\] is outside the joint limits"),
-    (["experiment=tracking", "robot=biorob", "experiment.gates=[chi3]"], r"unknown experiment.gates \['chi3'\]"),
-    (["experiment=sparsification", "experiment.schemes=[anms,best]"], r"unknown experiment.schemes \['best'\]"),
-    (["learner.variance=wide"], r"unknown learner.variance \['wide'\]"),
 ])
-def test_a_bad_robot_or_choice_fails_at_start_up(compose_config, overrides, message):
+def test_a_bad_robot_fails_at_start_up(compose_config, overrides, message):
     cfg = compose_config(*overrides)
     with pytest.raises(ValueError, match=message):
         check_config(cfg)

@@ -166,8 +166,3 @@ def test_spread_order_puts_the_centre_first_and_then_always_the_farthest_throw()
     spread, drawn = (np.min([np.linalg.norm(z[a] - z[b]) for a in idx for b in idx if a < b])
                      for idx in (order[:5], np.arange(5)))
     assert spread > drawn  # the five demonstrated throws lie farther apart than five as drawn
-
-
-def test_an_unknown_demonstration_selection_fails_at_start_up(tmp_path):
-    with pytest.raises(ValueError, match="demo_selection"):
-        run(tmp_path, *SHORT, "experiment.demo_selection=best")

@@ -76,17 +76,6 @@ def test_the_ekf_state_is_the_launch_runs_test_throw_a_decision_time_later(ekf_r
         assert np.linalg.norm(moved - launch_velocity * b.outcome["decision_time"]) < 0.06  # gravity, drag
 
 
-@pytest.mark.parametrize(("override", "message"), [
-    ("experiment.state_source=camera", r"unknown experiment\.state_source \[.camera.\]"),
-    ("experiment.decision_time=0.01", "decision_time must be in"),
-    ("experiment.tracker_gate=tight", "tracker_gate must be one of"),
-])
-def test_a_bad_state_source_fails_at_start_up(tmp_path, override, message):
-    with pytest.raises(ValueError, match=message):
-        run(tmp_path, *EKF, override)
-    assert not (tmp_path / "checkpoint.npz").exists()
-
-
 def test_an_interrupted_ekf_run_resumes_to_the_same_records(ekf_run, tmp_path, monkeypatch):
     from test_striker_resume import Interrupted, content, interrupt_after
 

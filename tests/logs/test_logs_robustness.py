@@ -65,7 +65,7 @@ def test_exception_inside_with_still_finishes_file(tmp_path):
         raise RuntimeError("boom")
     log = LogReader(path)  # complete file: no warning
     assert not log.truncated
-    assert log.metadata()["run_end"]["status"] == "interrupted: RuntimeError"
+    assert log.metadata()["run_end"]["status"] == "failed: RuntimeError"  # an error, not an interrupt
     assert log.read("/eval")[0].values == {"rmse": 1.0}
     with pytest.raises(LogError, match="closed"):
         rec.metrics("/eval", rmse=2.0)

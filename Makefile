@@ -28,6 +28,8 @@ LAMBDAS  ?= 0.01,0.1,1.0,2.0
 SEEDS    ?= 0,1,2,3,4
 RUN ?=
 SAVE ?=
+# Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
+RERUN_ADDR ?= 127.0.0.1:9876
 
 .PHONY: test figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
 
@@ -90,11 +92,13 @@ $(SWEEPS:%=$(FIGDIR)/%.png): $(FIGDIR)/%.png: $(RUNS)/%/sweep/done rskills/figur
 # (RERUN=live streams to a viewer instead).
 RERUN ?= file
 play: | $(DEV)
-	$(PY) -m experiments.run experiment=play logging.rerun=$(RERUN)
+	$(PY) -m experiments.run experiment=play logging.rerun=$(RERUN) logging.rerun_addr=$(RERUN_ADDR)
 
+# Opens the venv's viewer (at RERUN_ADDR); without a display, or with SAVE, writes a .rrd file instead: SAVE=1 the
+# run's replay.rrd, SAVE=name.rrd into the run's directory, SAVE=dir/name.rrd there.
 replay: | $(DEV)
-	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=out.rrd]" >&2; exit 2; }
-	$(PY) -m rskills.logs.replay $(RUN) $(if $(SAVE),--save $(SAVE))
+	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=1|name.rrd|path/name.rrd] [RERUN_ADDR=host:port]" >&2; exit 2; }
+	$(PY) -m rskills.logs.replay $(RUN) $(if $(SAVE),--save $(filter-out 1,$(SAVE))) --addr $(RERUN_ADDR)
 
 bench: $(BENCH)
 	$(PY) -m rskills.bench

@@ -10,8 +10,10 @@ no window can open, and :func:`spawn` says so instead of starting a viewer that 
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
+import signal
 import socket
 import subprocess
 import sys
@@ -23,6 +25,8 @@ DEFAULT_ADDRESS = "127.0.0.1:9876"
 """Where the viewer listens unless told otherwise: this machine only, Rerun's usual port."""
 START_TIMEOUT = 20.0
 """Seconds to wait for a started viewer to listen."""
+SETTLE = 1.0
+"""Seconds a started viewer must stay up after it listens: one that cannot open its window binds the port first."""
 
 
 class ViewerUnavailable(RuntimeError):
@@ -108,19 +112,33 @@ def start(address: str = DEFAULT_ADDRESS, *, window: bool = True, timeout: float
     with tempfile.TemporaryFile() as output:
         process = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=output, stderr=output,
                                    start_new_session=True)
-        deadline = time.monotonic() + timeout
-        while not listening(address):
+        deadline, settled = time.monotonic() + timeout, None
+        while settled is None or time.monotonic() < settled:
             if process.poll() is not None:
                 output.seek(0)
                 tail = output.read().decode(errors="replace").strip().splitlines()[-1:]
                 raise ViewerUnavailable(f"the viewer ({' '.join(args)}) exited with code {process.returncode}"
                                         f"{': ' + tail[0] if tail else ''}")
-            if time.monotonic() > deadline:
-                process.terminate()
+            if settled is None and listening(address):
+                settled = time.monotonic() + (SETTLE if window else 0.0)
+            elif settled is None and time.monotonic() > deadline:
+                stop(process)
                 raise ViewerUnavailable(f"the viewer ({' '.join(args)}) did not listen at {address} within "
                                         f"{timeout:g} s")
             time.sleep(0.05)
     return process
+
+
+def stop(process: subprocess.Popen, timeout: float = 10.0) -> None:
+    """Stop a process :func:`start` started, and its children (the venv's ``rerun`` is a wrapper that runs the
+    binary as a child): the whole session it leads."""
+    if process.poll() is None:
+        with contextlib.suppress(ProcessLookupError):
+            if os.name == "posix":
+                os.killpg(process.pid, signal.SIGTERM)
+            else:
+                process.terminate()
+    process.wait(timeout=timeout)
 
 
 def spawn(recording, address: str = DEFAULT_ADDRESS) -> None:
@@ -137,3 +155,11 @@ def spawn(recording, address: str = DEFAULT_ADDRESS) -> None:
                                     "window")
         start(address)
     recording.connect_grpc(grpc_url(address))
+
+
+def executable_hint() -> str:
+    """How to run the viewer, for a message: the executable's path, or ``rerun`` if there is none here."""
+    try:
+        return str(executable())
+    except ViewerUnavailable:
+        return "rerun"

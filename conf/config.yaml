@@ -27,4 +27,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [experiment, hydra/launcher, hydra.launcher.n_jobs, hydra.sweep.dir, logging.rerun, logging.progress, run_name]
+        exclude_keys: [experiment, hydra/launcher, hydra.launcher.n_jobs, hydra.sweep.dir, logging.rerun, logging.rerun_addr, logging.progress, run_name]

@@ -128,7 +128,8 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
             how = "redoing it from the start (experiment.resume=false)"
         else:
             how = f"redoing it from the start ({kind} runs do not resume)"
-        log.warning("%s: the previous run here did not complete (%s); %s", out_dir, previous, how)
+        what = previous if previous != "running" else "its status still said 'running': it was killed"
+        log.warning("%s: the previous run here did not complete (%s); %s", out_dir, what, how)
     out_dir.mkdir(parents=True, exist_ok=True)
     status = out_dir / STATUS
     status.write_text("running\n")

@@ -69,6 +69,9 @@ class ConfigError(CompactHydraException, ValueError):
         self.key, self.value, self.rule = key, value, rule
         super().__init__(f"bad config: {key}={shown(value)}: {rule}")
 
+    def __reduce__(self):  # picklable (a launcher's worker sends its errors back)
+        return type(self), (self.key, self.value, self.rule)
+
 
 def shown(value: Any) -> str:
     """A config value as a user would type it (``chi2``, ``[0.002, 0.0]``, ``-1``)."""
@@ -90,6 +93,8 @@ def check_fields(node: DictConfig, prefix: str) -> None:
         return
     for spec in dataclasses.fields(config_type):
         key = f"{prefix}.{spec.name}" if prefix else spec.name
+        if OmegaConf.is_missing(node, spec.name):
+            raise ConfigError(key, "???", "must be set")
         value = node[spec.name]
         if isinstance(value, DictConfig):
             check_fields(value, key)

@@ -12,7 +12,7 @@ experiment:
   epochs: 3
   train_throws: 50
   test_throws: 50
-  # Recorded for the viewer: every 10th trial and the last epoch's test set (85 of 350 trials), thinned to every
+  # Recorded for the viewer: every 10th trial and the last epoch's test set (80 of 350 trials), thinned to every
   # 5th sample (the executed joints at 120 Hz during the swing, the planned swing at 200 Hz; the ball at its 120 Hz):
   # a recording a viewer scrubs smoothly. `experiment.record_trials=1 experiment.record_every=1` records every
   # trial at the full rate, in the MCAP log and in the Rerun recording alike (about 0.4 MB of .rrd per trial).

@@ -3,12 +3,13 @@
 import numpy as np
 import pytest
 from paths import run
+from rerun.chunk import RrdReader
 
 from rskills.sim import Simulator, striker
 from rskills.sim import test_set as fixed_test_set
 
 SHORT = ("experiment=play", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
-         "logging.progress=false")
+         "experiment.record_trials=1", "experiment.record_every=1", "logging.progress=false")
 
 
 @pytest.fixture(scope="module")
@@ -39,7 +40,7 @@ def test_an_unplannable_goal_is_an_infeasible_outcome_not_a_crash(sim, change, r
 
 
 def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
-    first = run(tmp_path / "a", *SHORT)
+    first = run(tmp_path / "a", *SHORT, "logging.rerun=file")
     epochs = [m.values for m in first.read("/epoch")]
     assert [e["epoch"] for e in epochs] == [0, 1, 2]
     for e in epochs:
@@ -59,8 +60,13 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     assert epochs[-1]["test_return_rate"] <= epochs[-1]["test_success_rate"]
     train_successes = sum(int(r.outcome["success"]) for r in trials if not r.outcome["test"])
     assert len(first.read("/learner/sample")) == 5 + train_successes == epochs[-1]["samples"]
-    # play records every trial's trajectories at the full rate
+    # asked to (record_trials=1), play records every trial's trajectories, in the log and in the Rerun recording
     assert [r.index for r in first.read("/trial/outcome")] == [r.index for r in trials]
+    executed = first.read("/trial/executed")
+    assert len(executed) == sum(int(r.outcome["executed"]) for r in trials)
+    rows = sum(chunk.num_rows for chunk in RrdReader(tmp_path / "a" / "log.rrd").stream()
+               if chunk.entity_path == "/trajectories/trial/executed/sim/angle/j0")
+    assert rows == sum(len(r.t) for r in executed)
     second = run(tmp_path / "b", *SHORT)
 
     def outcomes(reader):

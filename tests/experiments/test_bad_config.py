@@ -12,8 +12,7 @@ import sys
 import pytest
 from paths import CONF, EXPERIMENTS
 
-from experiments import decision, striker, tracking
-from experiments import schema
+from experiments import decision, schema, striker, tracking
 from experiments.validate import ConfigError, validate
 from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES

@@ -11,6 +11,7 @@ no window can open, and :func:`spawn` says so instead of starting a viewer that 
 from __future__ import annotations
 
 import contextlib
+import ipaddress
 import os
 import shutil
 import signal
@@ -19,6 +20,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 DEFAULT_ADDRESS = "127.0.0.1:9876"
@@ -81,6 +83,17 @@ def has_display() -> bool:
     return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
 
 
+def is_private(address: str) -> bool:
+    """Whether ``address`` listens on this machine only (a loopback IP, or ``localhost``)."""
+    host, _ = parse_address(address)
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:  # a host name: whatever it resolves to may be reachable from the network
+        return False
+
+
 def command(address: str, *, window: bool = True) -> list[str]:
     """The command line of a viewer (``window``) or of a headless gRPC server listening at ``address``."""
     host, port = parse_address(address)
@@ -109,6 +122,9 @@ def start(address: str = DEFAULT_ADDRESS, *, window: bool = True, timeout: float
         If it exits before listening (its last output is in the message) or does not listen within ``timeout`` s.
     """
     args = command(address, window=window)
+    if not is_private(address):
+        warnings.warn(f"the Rerun viewer will listen on {address}: anyone who can reach this machine there can send "
+                      f"to it and read from it", RuntimeWarning, stacklevel=2)
     with tempfile.TemporaryFile() as output:
         process = subprocess.Popen(args, stdin=subprocess.DEVNULL, stdout=output, stderr=output,
                                    start_new_session=True)

@@ -45,6 +45,11 @@ def test_the_default_address_is_this_machine_only():
             viewer.parse_address(bad)
 
 
+def test_only_loopback_addresses_are_private():
+    assert viewer.is_private("127.0.0.1:9876") and viewer.is_private("[::1]:9876") and viewer.is_private("localhost:1")
+    assert not viewer.is_private("0.0.0.0:9876") and not viewer.is_private("192.168.1.5:9876")
+
+
 def test_the_viewer_is_the_venvs_and_binds_the_address():
     assert viewer.executable() == Path(sys.executable).parent / "rerun"
     args = viewer.command(viewer.DEFAULT_ADDRESS)

@@ -1,22 +1,46 @@
-"""Dense convex QPs with PIQP, and the lazy-constraint scheme that hands PIQP only the rows that matter.
+"""Dense convex QPs with many inequality rows of which few are active: the thesis's lazy-constraint scheme.
 
-The problem is ``minimise ½ xᵀHx + cᵀx  s.t.  E x = e,  lo ≤ G x ≤ hi`` where G has many rows (one per trajectory
-sample and quantity) of which few are active. The lazy scheme (Section V.B; the thesis could only get it from
-Gurobi) solves without the inequality rows, adds the violated rows and their neighbours, re-solves, and repeats until
-no row is violated. The final point is feasible for the full problem and optimal for a relaxation of it, hence
-optimal for the full problem: it equals the full QP's solution to solver tolerance.
+The problem is ``minimise ½ wᵀHw + cᵀw  s.t.  E w = e,  lo ≤ G w ≤ hi`` where G has one row per trajectory sample
+and quantity (thousands) and H is small and positive definite. The lazy scheme (Section V.B; the thesis could only
+get it from Gurobi: "the solver introduces the constraints only when the current iteration's solution violates
+them") solves without the inequality rows, adds every row the solution violates, re-solves, and repeats until no
+row is violated. The final point is feasible for the full problem and optimal for
+a relaxation of it, hence optimal for the full problem.
+
+Each working set is solved by DAQP, a dual active-set solver for small dense QPs (Arnström et al., 2022), in the
+whitened coordinates ``u = R w`` (``H = RᵀR``), where its Hessian is the identity and its set-up is a copy; the
+rows are scaled to unit norm so that its tolerances mean the same for every row. Every DAQP answer is checked
+against the KKT conditions of its working set; one that fails, and every infeasibility DAQP reports, is solved
+again by PIQP, the reference (``solve_full`` hands PIQP every row at once; the lazy answer equals it).
 """
 
 from __future__ import annotations
 
+import enum
 from dataclasses import dataclass
+from functools import cached_property
 
+import daqp
 import numpy as np
 import piqp
+from scipy.linalg import cho_factor, solve_triangular
 
 
 class InfeasibleQP(Exception):
     """The constraints of a QP admit no solution."""
+
+
+class Method(enum.Enum):
+    """How a DOF's QP was solved."""
+
+    CLOSED_FORM = "closed form"
+    """Equality rows only (or no limit broken by the equality-only minimiser): one cached KKT solve."""
+    LAZY = "lazy, DAQP"
+    """The lazy scheme, every working set solved by DAQP."""
+    LAZY_PIQP = "lazy, PIQP"
+    """The lazy scheme, at least one working set re-solved by PIQP (DAQP's answer failed its KKT check)."""
+    FULL = "full, PIQP"
+    """Every finite row handed to PIQP at once (the baseline and reference)."""
 
 
 @dataclass(frozen=True)
@@ -28,20 +52,31 @@ class QPResult:
     x : ndarray, shape (n,)
         Minimiser.
     rows : ndarray of int
-        Indices of the inequality rows handed to the solver (all rows for a full solve).
+        Indices of the inequality rows handed to the solver (all finite rows for a full solve).
     rounds : int
-        Number of solver calls.
-    method : str
-        ``"PIQP"`` or ``"active set"`` (exact solves on the cached KKT factorisation, ``active_set.py``).
+        Number of working sets solved.
+    method : Method
+        Which solver gave ``x``.
     """
 
     x: np.ndarray
     rows: np.ndarray
     rounds: int
-    method: str = "PIQP"
+    method: Method
 
 
-def _piqp(H, c, E, e, G, lo, hi, eps: float) -> np.ndarray:
+PIQP_EPS = 1e-10
+"""PIQP's absolute tolerance (relative tolerance off)."""
+
+
+def solve_piqp(H, c, E, e, G, lo, hi, eps: float = PIQP_EPS) -> np.ndarray:
+    """``argmin ½ xᵀHx + cᵀx  s.t.  E x = e,  lo ≤ G x ≤ hi`` by PIQP's dense solver; G may have no rows.
+
+    Raises
+    ------
+    InfeasibleQP
+        If PIQP reports the problem infeasible or does not converge.
+    """
     solver = piqp.DenseSolver()
     solver.settings.eps_abs = eps
     solver.settings.eps_rel = 0.0
@@ -58,128 +93,219 @@ def _piqp(H, c, E, e, G, lo, hi, eps: float) -> np.ndarray:
     return np.array(solver.result.x)
 
 
-def solve_full(H, C, E, B, G, LO, HI, eps: float = 1e-10) -> list[QPResult | InfeasibleQP]:
-    """Solve each of a batch of QPs (arguments as ``solve_lazy``) with every finite inequality row at once.
+def solve_full(H, C, E, B, G, LO, HI, eps: float = PIQP_EPS) -> list[QPResult | InfeasibleQP]:
+    """Solve each of a batch of QPs (arguments as ``LimitedQP``, batched by column) with every finite row at once.
 
-    The baseline the lazy scheme is measured against.
+    The baseline the lazy scheme is measured against, and its reference.
     """
     outcome: list = []
     for k in range(C.shape[1]):
         keep = np.flatnonzero(np.isfinite(LO[:, k]) | np.isfinite(HI[:, k]))
         try:
-            outcome.append(QPResult(_piqp(H, C[:, k], E, B[:, k], G[keep], LO[keep, k], HI[keep, k], eps), keep, 1))
+            x = solve_piqp(H, C[:, k], E, B[:, k], G[keep], LO[keep, k], HI[keep, k], eps)
+            outcome.append(QPResult(x, keep, 1, Method.FULL))
         except InfeasibleQP as error:
             outcome.append(error)
     return outcome
 
 
-
-def worst_of_runs(violation: np.ndarray, groups: np.ndarray) -> np.ndarray:
-    """For each run of consecutive violated rows within a group, the index of its largest violation.
-
-    Constraining a trajectory at the peak of a violated stretch usually pulls the whole stretch inside, so the
-    lazy scheme adds one row per stretch instead of every violated sample.
-    """
-    violated = violation > 0
-    starts = np.flatnonzero(violated & ~np.concatenate([[False], violated[:-1] & (groups[1:] == groups[:-1])]))
-    ends = np.flatnonzero(violated & ~np.concatenate([violated[1:] & (groups[1:] == groups[:-1]), [False]]))
-    return np.array([start + int(np.argmax(violation[start : end + 1])) for start, end in zip(starts, ends)],
-                    dtype=int)
-
-
-def solve_lazy(
-    H: np.ndarray,
-    C: np.ndarray,
-    E: np.ndarray,
-    B: np.ndarray,
-    G: np.ndarray,
-    LO: np.ndarray,
-    HI: np.ndarray,
-    X0: np.ndarray,
-    *,
-    rows0: list[np.ndarray] | None = None,
-    groups: np.ndarray | None = None,
-    neighbourhood: int = 2,
-    tol: float = 1e-7,
-    eps: float = 1e-10,
-    max_rounds: int = 20,
-) -> list[QPResult | InfeasibleQP]:
-    """Solve a batch of K QPs that share H, E and G, adding violated inequality rows lazily.
-
-    Problem k is ``minimise ½ xᵀHx + C[:, k]ᵀx  s.t.  E x = B[:, k],  LO[:, k] ≤ G x ≤ HI[:, k]``. The batch
-    shares the expensive check ``G @ X`` of every row, one matrix product per round for all problems.
+@dataclass(frozen=True)
+class LimitedQP:
+    """The shared part of a batch of QPs ``min ½ wᵀHw + cᵀw  s.t.  E w = e,  lo ≤ G w ≤ hi``.
 
     Parameters
     ----------
-    H : ndarray, shape (n, n)
-        Positive-definite Hessian.
+    hessian : ndarray, shape (n, n)
+        H, positive definite.
+    equality : ndarray, shape (m, n)
+        E, linearly independent rows.
+    rows : ndarray, shape (r, n)
+        G, every inequality row.
+    groups : ndarray of int, shape (r,)
+        Rows of one group are consecutive samples of one quantity (a neighbourhood stays within its group).
+    candidate : ndarray of bool, shape (r,)
+        Rows that may enter a working set. The others are known, by construction, to be fixed by the equality
+        rows; the caller checks them against their bounds directly.
+    """
+
+    hessian: np.ndarray
+    equality: np.ndarray
+    rows: np.ndarray
+    groups: np.ndarray
+    candidate: np.ndarray
+
+    @cached_property
+    def factor(self) -> np.ndarray:
+        """R, upper triangular, with ``H = RᵀR``, shape (n, n)."""
+        upper, _ = cho_factor(self.hessian, lower=False)
+        return np.triu(upper)
+
+    def whiten_rows(self, rows: np.ndarray) -> np.ndarray:
+        """``rows R⁻¹``: rows acting on ``w`` as rows acting on ``u = R w``, shape (k, n)."""
+        return solve_triangular(self.factor, rows.T, trans="T", lower=False).T
+
+    @cached_property
+    def identity(self) -> np.ndarray:
+        """The whitened Hessian, ``R⁻ᵀ H R⁻¹ = I``, shape (n, n)."""
+        return np.eye(self.hessian.shape[0])
+
+    @cached_property
+    def white_rows(self) -> np.ndarray:
+        """``G R⁻¹``, shape (r, n)."""
+        return self.whiten_rows(self.rows)
+
+    @cached_property
+    def row_norms(self) -> np.ndarray:
+        """Euclidean norms of ``G R⁻¹``'s rows, shape (r,); positive for every candidate row by construction."""
+        # The guard never binds for a candidate row (their norms are ≥ ~dt² here); it keeps 0/0 out of the others.
+        return np.maximum(np.linalg.norm(self.white_rows, axis=1), np.finfo(float).tiny)
+
+    @cached_property
+    def unit_rows(self) -> np.ndarray:
+        """``G R⁻¹`` with unit-norm rows, C-contiguous, shape (r, n): what DAQP gets."""
+        return np.ascontiguousarray(self.white_rows / self.row_norms[:, None])
+
+    @cached_property
+    def white_equality(self) -> tuple[np.ndarray, np.ndarray]:
+        """``E R⁻¹`` with unit-norm rows, shape (m, n), and the norms it was divided by, shape (m,)."""
+        white = self.whiten_rows(self.equality)
+        norms = np.linalg.norm(white, axis=1)  # positive: E has full row rank (checked where it is built)
+        return white / norms[:, None], norms
+
+
+def _kkt_certified(u, c, A, lam, low, high, tol: float) -> bool:
+    """Whether ``(u, λ)`` meets the KKT conditions of ``min ½|u|² + cᵀu  s.t.  low ≤ A u ≤ high``.
+
+    DAQP's convention: ``u + c + Aᵀλ = 0``, λ > 0 on an active upper bound, λ < 0 on a lower one (equality rows:
+    either sign). Checked: stationarity, feasibility and complementarity, each to ``tol`` relative to the size of
+    the terms; no test hangs on a multiplier being exactly zero.
+    """
+    values = A @ u
+    scale = 1.0 + np.abs(c).max() + np.abs(u).max()
+    stationarity = np.abs(u + c + A.T @ lam).max()
+    feasibility = max(np.max(values - high, initial=0.0), np.max(low - values, initial=0.0))
+    slack = np.where(lam > 0, high - values, values - low)  # slack of the bound λ's sign points at
+    complementarity = np.max(np.abs(lam) * np.abs(slack), initial=0.0)
+    return bool(stationarity <= tol * scale and feasibility <= tol * scale and complementarity <= tol * scale**2)
+
+
+@dataclass(frozen=True)
+class _WorkingSet:
+    """One DOF's working-set problem in whitened, row-scaled form, as DAQP takes it."""
+
+    A: np.ndarray
+    low: np.ndarray
+    high: np.ndarray
+    sense: np.ndarray
+
+
+def _working_set(qp: LimitedQP, rows: np.ndarray, e: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> _WorkingSet:
+    white_equality, equality_norms = qp.white_equality
+    norms = qp.row_norms[rows]
+    A = np.concatenate([white_equality, qp.unit_rows[rows]])
+    target = e / equality_norms
+    sense = np.zeros(A.shape[0], dtype=np.int32)
+    sense[: e.size] = 5  # DAQP: equality constraint
+    return _WorkingSet(A, np.concatenate([target, lo[rows] / norms]), np.concatenate([target, hi[rows] / norms]),
+                       sense)
+
+
+DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000}
+"""DAQP's settings for a working set: feasibility to 1e-10 in the scaled rows' units (distance in u)."""
+
+
+def _solve_working_set(qp: LimitedQP, c_white: np.ndarray, c: np.ndarray, e: np.ndarray, lo: np.ndarray,
+                       hi: np.ndarray, rows: np.ndarray, dual_start: np.ndarray
+                       ) -> tuple[np.ndarray, np.ndarray, Method]:
+    """One working set: DAQP in whitened coordinates, checked; PIQP when DAQP fails its check or says infeasible.
+
+    ``dual_start`` (m + len(rows),) are the multipliers of the previous working set's rows (0 for new rows): DAQP
+    starts from the active set they mark. Returns ``u`` (n,), the multipliers (0 after PIQP) and the method.
+    Raises InfeasibleQP when PIQP confirms that the working set is infeasible.
+    """
+    ws = _working_set(qp, rows, e, lo, hi)
+    u, _, flag, info = daqp.solve(qp.identity, c_white, ws.A, ws.high, ws.low, ws.sense, dual_start=dual_start,
+                                  **DAQP_SETTINGS)
+    if flag >= 1:
+        u, lam = np.asarray(u), np.asarray(info["lam"])
+        if _kkt_certified(u, c_white, ws.A, lam, ws.low, ws.high, 1e-8):
+            return u, lam, Method.LAZY
+    w = solve_piqp(qp.hessian, c, qp.equality, e, qp.rows[rows], lo[rows], hi[rows])
+    return qp.factor @ w, np.zeros(ws.A.shape[0]), Method.LAZY_PIQP
+
+
+def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: np.ndarray, X0: np.ndarray,
+               values0: np.ndarray, *, neighbourhood: int = 0, tol: float = 1e-7,
+               max_rounds: int = 30) -> list[QPResult | InfeasibleQP]:
+    """Solve K QPs that share ``qp`` by the lazy scheme, one working set per DOF and round.
+
+    Problem k is ``minimise ½ wᵀHw + C[:, k]ᵀw  s.t.  E w = B[:, k],  LO[:, k] ≤ G w ≤ HI[:, k]``.
+
+    Parameters
+    ----------
+    qp : LimitedQP
+        H, E, G, the groups and which rows may enter a working set.
     C : ndarray, shape (n, K)
         Linear costs.
-    E, B : ndarray, shapes (m, n) and (m, K)
-        Equality rows, always present, and their right-hand sides.
-    G, LO, HI : ndarray, shapes (r, n), (r, K), (r, K)
-        All inequality rows; ±inf means no bound.
+    B : ndarray, shape (m, K)
+        Equality right-hand sides.
+    LO, HI : ndarray, shape (r, K)
+        Bounds on ``G w``; ±inf means none.
     X0 : ndarray, shape (n, K)
-        Solutions of the equality-only problems (closed form, see ``qpmp.py``).
-    rows0 : list of K int arrays, optional
-        Rows to start each working set with (with their neighbourhoods), e.g. from ``active_set.py``.
-    groups : ndarray of int, shape (r,), optional
-        Rows of one group are consecutive samples of one quantity; a violated row brings in its ``neighbourhood``
-        rows on either side within its group. Without groups every row is its own group.
+        The equality-only minimisers (closed form, see ``qpmp.py``).
+    values0 : ndarray, shape (r, K)
+        ``G @ X0``.
     neighbourhood : int
-        Rows added on either side of a violated row.
+        Rows added on either side of a violated row, within its group.
     tol : float
-        A row is violated when it leaves its bounds by more than ``tol``.
-    eps : float
-        PIQP's absolute tolerance.
+        A row is violated when it leaves its bounds by more than ``tol`` (in its own unit).
     max_rounds : int
-        After this many rounds every remaining finite row is added, which always terminates.
+        After this many rounds every remaining finite candidate row is added, which always terminates.
 
     Returns
     -------
     list
-        Per problem, its QPResult, or the InfeasibleQP raised when the equality rows and the rows handed to the
-        solver admit no solution (then neither does the full problem).
+        Per problem, its QPResult (``x`` the weights w), or the InfeasibleQP of a working set that admits no
+        solution (then neither does the full problem).
     """
-    X = np.array(X0, dtype=float)
-    K = X.shape[1]
-    groups = np.arange(G.shape[0]) if groups is None else groups
-    active = np.zeros((G.shape[0], K), dtype=bool)
-    for k, rows in enumerate(rows0 or []):
-        for offset in range(-neighbourhood, neighbourhood + 1):
-            near = np.clip(rows + offset, 0, G.shape[0] - 1)
-            active[near[groups[near] == groups[rows]], k] = True
+    C_white = solve_triangular(qp.factor, C, trans="T", lower=False)
+    U = qp.factor @ X0
+    K, m, r = U.shape[1], qp.equality.shape[0], qp.rows.shape[0]
+    # Per problem, contiguous rows of length r: (K, r) layouts.
+    low, high = np.ascontiguousarray(LO.T), np.ascontiguousarray(HI.T)
+    values = np.array(values0.T, dtype=float, order="C")
+    excluded = np.repeat(~qp.candidate[None, :], K, axis=0)  # fixed rows, then the working sets' rows
+    bounded = (np.isfinite(low) | np.isfinite(high)) & qp.candidate
+    multipliers = np.zeros((K, m + r))  # equality rows first, then G's rows
     outcome: list = [None] * K
+    methods = [Method.LAZY] * K
     rounds = 0
-    if rows0 is not None:
-        for k in range(K):
-            if active[:, k].any():
-                rows = np.flatnonzero(active[:, k])
-                try:
-                    X[:, k] = _piqp(H, C[:, k], E, B[:, k], G[rows], LO[rows, k], HI[rows, k], eps)
-                except InfeasibleQP as error:
-                    outcome[k] = error
-        rounds = 1
-    values = G @ X
     while True:
         pending = [k for k in range(K) if outcome[k] is None]
-        for k in pending:
-            violation = np.maximum(values[:, k] - HI[:, k], LO[:, k] - values[:, k]) - tol
-            violation[active[:, k]] = 0.0
-            new = worst_of_runs(violation, groups) if rounds < max_rounds else np.flatnonzero(
-                ~active[:, k] & (np.isfinite(LO[:, k]) | np.isfinite(HI[:, k])))
+        violation = np.maximum(values[pending] - high[pending], low[pending] - values[pending]) - tol
+        violation[excluded[pending]] = 0.0
+        for k, violated in zip(pending, violation):
+            new = np.flatnonzero(violated > 0) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
             if new.size == 0:
-                outcome[k] = QPResult(X[:, k].copy(), np.flatnonzero(active[:, k]), rounds)
+                rows = np.flatnonzero(excluded[k] & qp.candidate)
+                outcome[k] = QPResult(solve_triangular(qp.factor, U[:, k]), rows, rounds, methods[k])
                 continue
             for offset in range(-neighbourhood, neighbourhood + 1):
-                rows = np.clip(new + offset, 0, G.shape[0] - 1)
-                active[rows[groups[rows] == groups[new]], k] = True
-            rows = np.flatnonzero(active[:, k])
+                near = np.clip(new + offset, 0, r - 1)
+                excluded[k, near[(qp.groups[near] == qp.groups[new]) & qp.candidate[near]]] = True
+            rows = np.flatnonzero(excluded[k] & qp.candidate)
+            slots = np.concatenate([np.arange(m), m + rows])
             try:
-                X[:, k] = _piqp(H, C[:, k], E, B[:, k], G[rows], LO[rows, k], HI[rows, k], eps)
+                U[:, k], lam, method = _solve_working_set(qp, C_white[:, k], C[:, k], B[:, k], LO[:, k], HI[:, k],
+                                                          rows, multipliers[k, slots])
             except InfeasibleQP as error:
                 outcome[k] = error
-        if all(result is not None for result in outcome):
+                continue
+            multipliers[k, slots] = lam
+            if method is Method.LAZY_PIQP:
+                methods[k] = method
+        pending = [k for k in range(K) if outcome[k] is None]
+        if not pending:
             return outcome
-        values = G @ X
+        values[pending] = U[:, pending].T @ qp.white_rows.T
         rounds += 1

@@ -12,24 +12,25 @@ for every duration, so the invariant ``θ_j = ∫₀¹ φ_j(s) d̈(s T_d) ds`` i
 the cost ``½ wᵀ Ψ₁ w - (T_d/t_f)² θᵀ w`` (eq. 20 divided by ``2 t_f``) only rescales with the duration.
 
 Accuracy. The Gram matrix Ψ and the integrals ψ′, ψ″ are exact (``basis.py``); θ is a trapezoidal quadrature on
-the demonstration's samples, accurate to O(dt²) for a smooth demonstration.
+the demonstration's samples up to the cut, accurate to O(dt²) for a smooth demonstration.
+
+Solvers. Without limits the solution is one cached KKT solve. With limits, the thesis's lazy scheme hands a
+maintained dense QP solver, DAQP, only the rows that matter (``lazy_qp.py``); PIQP solves the full problem
+(``lazy=False``) and is the reference the lazy answer equals. Limit rows that the start, end and via-points fix
+are checked directly (``qpmp_plan.py``).
 """
 
 from __future__ import annotations
 
 from collections import OrderedDict
 from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
-from scipy.linalg import lu_factor, lu_solve
 
-from rskills.primitives.active_set import RowCache, solve_active_set
 from rskills.primitives.basis import GaussianBasis
-from rskills.primitives.lazy_qp import InfeasibleQP, QPResult, solve_full, solve_lazy
+from rskills.primitives.lazy_qp import InfeasibleQP, Method, QPResult, solve_full, solve_lazy
+from rskills.primitives.qpmp_plan import QUANTITIES, Plan, build_plan, check_duration
 from rskills.primitives.trajectory import Trajectory, per_dof
-
-QUANTITIES = ("position", "velocity", "acceleration", "jerk")
 
 
 class QPMPInfeasibleError(ValueError):
@@ -98,9 +99,9 @@ class QPMPSolution:
     rows : tuple of ndarray
         Per DOF, the inequality rows of the final working set (empty when no limit was active).
     rounds : tuple of int
-        Per DOF, exact working-set solves or PIQP calls made (0 when the closed-form solution met every limit).
-    methods : tuple of str
-        Per DOF, ``"closed form"`` (equality rows only), ``"active set"`` (exact lazy working set) or ``"PIQP"``.
+        Per DOF, working sets solved (0 when the closed-form solution met every limit).
+    methods : tuple of Method
+        Per DOF, how it was solved (``lazy_qp.Method``).
     """
 
     trajectory: Trajectory
@@ -112,70 +113,14 @@ class QPMPSolution:
 
 
 @dataclass
-class _Plan:
-    """Everything that depends only on the duration, the samples and the equality rows' times (cached)."""
-
-    basis: GaussianBasis
-    t: np.ndarray  # (T,)
-    acc: np.ndarray  # ψ(t_k), (T, N)
-    vel: np.ndarray  # ψ′(t_k), (T, N)
-    pos: np.ndarray  # ψ″(t_k), (T, N)
-    hessian: np.ndarray  # (N, N)
-    equality: np.ndarray  # (m, N)
-    equality_times: np.ndarray  # (m,) time of each row
-    equality_is_position: np.ndarray  # (m,) bool
-    kkt: tuple
-    free: np.ndarray  # KKT solution for the θ term, (N, D)
-    response: np.ndarray  # weights per unit equality right-hand side, (N, m)
-    traj_free: np.ndarray  # (3, T, D) position/velocity/acceleration of `free`
-    traj_response: np.ndarray  # (3T, m): stacked position/velocity/acceleration per unit right-hand side
-
-    @cached_property
-    def stack(self) -> np.ndarray:
-        """``[ψ″; ψ′; ψ]`` at the samples, (3, T, N): weights to position, velocity, acceleration."""
-        return np.stack([self.pos, self.vel, self.acc])
-
-    @cached_property
-    def limit_rows(self) -> np.ndarray:
-        """The rows of eq. 25–26 for ``w``, (4T-1, N): ψ″(t_k), ψ′(t_k), ψ(t_k), and the jerk rows
-        ``(ψ(t_k) - ψ(t_{k-1})) / Δt``; their bounds are two-sided, so 8T-2 inequalities."""
-        jerk = np.diff(self.acc, axis=0) / np.diff(self.t)[:, None]
-        return np.concatenate([self.pos, self.vel, self.acc, jerk])
-
-    @cached_property
-    def limit_free(self) -> np.ndarray:
-        """``limit_rows @ free``, (4T-1, D): the rows' values for the θ part of the closed-form solution."""
-        return self.limit_rows @ self.free
-
-    @cached_property
-    def limit_response(self) -> np.ndarray:
-        """``limit_rows @ response``, (4T-1, m): the rows' values per unit equality right-hand side."""
-        return self.limit_rows @ self.response
-
-    def row_values(self, motion: np.ndarray) -> np.ndarray:
-        """``limit_rows @ w`` from the motion ``stack @ w`` (3, T, D), without the product with the rows."""
-        jerk = np.diff(motion[2], axis=0) / np.diff(self.t)[:, None]
-        return np.concatenate([motion[0], motion[1], motion[2], jerk])
-
-    @cached_property
-    def row_cache(self) -> RowCache:
-        """Exact-solve columns of the limit rows that have been active (``active_set.py``)."""
-        return RowCache(self.kkt, self.limit_rows)
-
-    @cached_property
-    def limit_groups(self) -> np.ndarray:
-        """Which quantity each of ``limit_rows`` bounds, (4T-1,): 0 position … 3 jerk."""
-        return np.repeat(np.arange(4), [self.t.size] * 3 + [self.t.size - 1])
-
-
-@dataclass
 class QPMP:
     """A motion primitive imitating a demonstration's acceleration profile by convex QP (Section V).
 
     Parameters
     ----------
     demo : Trajectory
-        The demonstration; only its accelerations and duration are used (smooth them first, ``demo.py``).
+        The demonstration; only its accelerations and duration are used (smooth them first, ``demo.py``). It needs
+        at least two samples per spacing of the Gaussians' centres.
     n_basis : int
         Number of Gaussians N (100 in the thesis's code, 30 in Fig. 3).
     dt : float
@@ -185,15 +130,20 @@ class QPMP:
         spans ``[0, (1 - fraction) t_f]`` and is cut there, so the final velocity is held exactly over the last
         part.
     lazy : bool
-        Solve limited problems with lazy constraints (default): the worst sample of each violated stretch joins a
-        working set solved exactly on the cached KKT factorisation, with PIQP's lazy scheme as the fallback. With
-        ``False`` every row goes to PIQP at once (the baseline).
+        Solve limited problems with the thesis's lazy constraints (default): the rows the current solution
+        violates join a working set, solved by DAQP (``lazy_qp.py``). With ``False`` every row goes to PIQP at
+        once (the baseline and reference).
     neighbourhood : int
         Rows added on either side of a violated sample in the lazy scheme.
     tol : float
         A limit counts as violated when it is exceeded by more than ``tol`` (in its own unit).
     max_plans : int
         Durations whose matrices are kept (least recently used dropped first); each costs a few MB.
+
+    Raises
+    ------
+    ValueError
+        If ``demo`` is not a Trajectory or is too coarse for the basis, or a parameter is out of range.
     """
 
     demo: Trajectory
@@ -201,78 +151,63 @@ class QPMP:
     dt: float = 0.001
     accel_off_fraction: float = 0.0
     lazy: bool = True
-    neighbourhood: int = 2
+    neighbourhood: int = 0
     tol: float = 1e-7
     max_plans: int = 32
     _plans: OrderedDict = field(default_factory=OrderedDict, init=False, repr=False)
 
     def __post_init__(self) -> None:
+        if not isinstance(self.demo, Trajectory):
+            raise ValueError(f"demo must be a Trajectory (rskills.primitives.trajectory), got "
+                             f"{type(self.demo).__name__}; build one with demo.differentiate(t, q)")
         if not 0.0 <= self.accel_off_fraction < 1.0:
             raise ValueError(f"accel_off_fraction must be in [0, 1), got {self.accel_off_fraction}")
         if not self.dt > 0:
             raise ValueError(f"dt must be positive, got {self.dt}")
+        if not self.neighbourhood >= 0:
+            raise ValueError(f"neighbourhood must be >= 0, got {self.neighbourhood}")
         self._cut = 1.0 - self.accel_off_fraction
         self._unit_basis = GaussianBasis.in_time(self.n_basis, 0.0, self._cut)
         s = (self.demo.t - self.demo.t[0]) / self.demo.duration
-        inside = s <= self._cut + 1e-12
-        self.theta = np.trapezoid(
-            self._unit_basis(s[inside])[:, :, None] * self.demo.qdd[inside, None, :], s[inside], axis=0)
+        coarsest = self._cut / (2 * (self.n_basis - 1))
+        if np.diff(s).max() > coarsest:
+            raise ValueError(
+                f"the demonstration is too coarse for a {self.n_basis}-Gaussian basis: its {s.size} samples are up "
+                f"to {np.diff(s).max():.3g} of the movement apart, and the basis needs at most {coarsest:.3g} "
+                f"(two samples per spacing of the centres)")
+        self.theta = self._theta(s)
         self._unit_hessian = self._unit_basis.gram(0.0, self._cut)
+
+    def _theta(self, s: np.ndarray) -> np.ndarray:
+        """``θ_j = ∫₀^{s_c} φ_j(s) d̈(s T_d) ds`` (eq. 20), shape (N, D), by the trapezoid rule on the demonstration's
+        samples up to the cut ``s_c`` exactly: O(Δs²) for a smooth demonstration, the last piece ending on d̈
+        interpolated linearly at the cut."""
+        inside = s < self._cut
+        at_cut = np.array([np.interp(self._cut, s, column) for column in self.demo.qdd.T])
+        s_in = np.append(s[inside], self._cut)
+        qdd_in = np.vstack([self.demo.qdd[inside], at_cut])
+        return np.trapezoid(self._unit_basis(s_in)[:, :, None] * qdd_in[:, None, :], s_in, axis=0)
 
     @property
     def dofs(self) -> int:
         """Number of DOFs D."""
         return self.demo.dofs
 
-    # --- cached per duration -------------------------------------------------------------------------------
+    @property
+    def cached_plans(self) -> tuple[tuple, ...]:
+        """The keys ``(t_f, via-point rows)`` of the cached plans, least recently used first."""
+        return tuple(self._plans)
 
-    def _integrals(self, basis: GaussianBasis, t: np.ndarray, t_cut: float):
-        """ψ, ψ′, ψ″ at ``t`` for a basis switched off after ``t_cut`` (eq. 16–17)."""
-        inside = t <= t_cut
-        acc = np.where(inside[:, None], basis(t), 0.0)
-        t_in = np.minimum(t, t_cut)
-        vel = basis.integral(t_in, 0.0)
-        pos = basis.double_integral(t_in, 0.0) + (t - t_in)[:, None] * vel
-        return acc, vel, pos
-
-    def plan(self, tf: float, via_times: tuple[tuple[float, bool, bool], ...] = ()) -> _Plan:
+    def plan(self, tf: float, via_times: tuple[tuple[float, bool, bool], ...] = ()) -> Plan:
         """The cached matrices for duration ``tf`` [s] and via-point rows ``(time, has_position, has_velocity)``."""
         key = (float(tf), via_times)
         if key in self._plans:
             self._plans.move_to_end(key)
             return self._plans[key]
-        if not tf > 0 or not np.isfinite(tf):
-            raise ValueError(f"the final time tf must be positive and finite, got {tf}")
-        basis = GaussianBasis(self._unit_basis.centres * tf, self._unit_basis.widths / tf**2)
-        n = max(int(round(tf / self.dt)), 1) + 1
-        t = np.linspace(0.0, tf, n)
-        acc, vel, pos = self._integrals(basis, t, self._cut * tf)
-        rows = [(tf, True), (tf, False)]
-        for time, has_position, has_velocity in via_times:
-            if not 0.0 < time < tf:
-                raise ValueError(f"via-point time {time} s is outside the movement (0, {tf}) s")
-            rows += [(time, True)] * has_position + [(time, False)] * has_velocity
-        times = np.array([r[0] for r in rows])
-        is_position = np.array([r[1] for r in rows])
-        _, row_vel, row_pos = self._integrals(basis, times, self._cut * tf)
-        equality = np.where(is_position[:, None], row_pos, row_vel)
-        hessian = self._unit_hessian
-        m = len(rows)
-        kkt_matrix = np.block([[hessian, equality.T], [equality, np.zeros((m, m))]])
-        if np.linalg.matrix_rank(equality) < m:
-            raise ValueError(f"the equality rows at times {times.tolist()} are linearly dependent "
-                             "(two via-points at the same time?)")
-        kkt = lu_factor(kkt_matrix)
-        scale = (self.demo.duration / tf) ** 2
-        rhs = np.zeros((self.n_basis + m, self.dofs + m))
-        rhs[: self.n_basis, : self.dofs] = scale * self.theta
-        rhs[self.n_basis :, self.dofs :] = np.eye(m)
-        solution = lu_solve(kkt, rhs)[: self.n_basis]
-        free, response = solution[:, : self.dofs], solution[:, self.dofs :]
-        stack = np.stack([pos, vel, acc])
-        plan = _Plan(basis, t, acc, vel, pos, hessian, equality, times, is_position, kkt, free, response,
-                     stack @ free, (stack @ response).reshape(-1, m))
-        plan.__dict__["stack"] = stack
+        check_duration(tf)
+        # Eq. 18 in normalised time: the target acceleration d̈(t T_d/t_f) (T_d/t_f)² scales θ by (T_d/t_f)².
+        theta = (self.demo.duration / tf) ** 2 * self.theta
+        plan = build_plan(self._unit_basis, self._unit_hessian, self._cut, theta, float(tf), self.dt, via_times)
         self._plans[key] = plan
         if len(self._plans) > self.max_plans:  # least recently used first: a learning loop's durations vary
             self._plans.popitem(last=False)
@@ -300,7 +235,10 @@ class QPMP:
         Raises
         ------
         QPMPInfeasibleError
-            If a DOF's constraints admit no trajectory (naming the DOF and the constraint sets).
+            If a DOF's constraints admit no trajectory (naming the DOF, the constraint sets and, for a limit the
+            goal itself breaks, the sample).
+        ValueError
+            If an argument is not finite, has the wrong shape, or ``tf`` is not positive.
         """
         D = self.dofs
         p0, v0, pf, vf = (per_dof(n, v, D) for n, v in (("p0", p0), ("v0", v0), ("pf", pf), ("vf", vf)))
@@ -317,23 +255,22 @@ class QPMP:
         rhs = np.where(plan.equality_is_position[:, None],
                        target - p0 - plan.equality_times[:, None] * v0, target - v0)
         weights = plan.free + plan.response @ rhs
-        motion = plan.traj_free + (plan.traj_response @ rhs).reshape(plan.traj_free.shape)  # (3, T, D)
+        motion = plan.motion_free + (plan.motion_response @ rhs).reshape(plan.motion_free.shape)  # (3, T, D)
         rows: list[np.ndarray] = [np.empty(0, dtype=int)] * D
         rounds = [0] * D
-        methods = ["closed form"] * D
+        methods = [Method.CLOSED_FORM] * D
         if limits is not None and limits.named():
-            lo, hi = self._bounds(limits, plan, p0, v0)
             sets = ("start", "end") + (("via-points",) if via else ()) + tuple(limits.named())
-            outside = self._outside(plan.row_values(motion), lo, hi)
-            # An active-set answer that fails the exact check of every row goes to PIQP's lazy scheme.
-            for method in ("active set" if self.lazy else "full PIQP", "lazy PIQP"):
-                if not outside.any():
-                    break
-                for dof, result in self._solve_limited(plan, rhs, weights, lo, hi, outside, method, sets):
+            lo, hi, offset = self._bounds(limits, plan, p0, v0)
+            self._check_fixed_rows(plan, rhs, lo, hi, offset, sets)
+            values = plan.row_values(motion)
+            candidate = plan.limited_qp.candidate[:, None]
+            outside = np.any(candidate & ((values > hi + self.tol) | (values < lo - self.tol)), axis=0)
+            if outside.any():
+                for dof, result in self._solve_limited(plan, rhs, weights, values, lo, hi, outside, sets):
                     weights[:, dof] = result.x
                     rows[dof], rounds[dof], methods[dof] = result.rows, result.rounds, result.method
-                motion = plan.stack @ weights
-                outside = self._outside(plan.row_values(motion), lo, hi) & (np.array(methods) == "active set")
+                motion = plan.motion_rows @ weights
         q = p0 + plan.t[:, None] * v0 + motion[0]
         # Finite by construction from validated inputs: skip re-validating 4 × T × D samples on this hot path.
         trajectory = Trajectory.unchecked(plan.t, q, v0 + motion[1], motion[2])
@@ -341,11 +278,15 @@ class QPMP:
 
     # --- limits (eq. 25–26) -------------------------------------------------------------------------------
 
-    def _bounds(self, limits: Limits, plan: _Plan, p0, v0) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper bounds on ``plan.limit_rows @ w``, shape (4T-1, D) each; ±inf where unbounded."""
+    def _bounds(self, limits: Limits, plan: Plan, p0, v0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Bounds on ``plan.limit_rows @ w`` and the free motion's part of each row, shape (4T-1, D) each.
+
+        A row's quantity is its ``limit_rows @ w`` plus ``offset`` (``p0 + t v0`` for positions, ``v0`` for
+        velocities, 0 otherwise); the bounds are the limits minus the offset, ±inf where unbounded.
+        """
         T = plan.t.size
         offsets = {"position": p0 + plan.t[:, None] * v0, "velocity": v0, "acceleration": 0.0, "jerk": 0.0}
-        lows, highs = [], []
+        lows, highs, offset_rows = [], [], []
         for name, rows in zip(QUANTITIES, (T, T, T, T - 1)):
             low, high = getattr(limits, name) or (None, None)
             low = np.full(self.dofs, -np.inf) if low is None else _bounds_array(name, low, self.dofs)
@@ -355,47 +296,47 @@ class QPMP:
             offset = np.broadcast_to(offsets[name], (T, self.dofs))[:rows]
             lows.append(low - offset)
             highs.append(high - offset)
-        return np.concatenate(lows), np.concatenate(highs)
+            offset_rows.append(offset)
+        return np.concatenate(lows), np.concatenate(highs), np.concatenate(offset_rows)
 
-    def _outside(self, values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-        """Which DOFs break a limit by more than ``tol``, shape (D,)."""
-        return np.any((values > hi + self.tol) | (values < lo - self.tol), axis=0)
+    def _check_fixed_rows(self, plan: Plan, rhs: np.ndarray, lo: np.ndarray, hi: np.ndarray, offset: np.ndarray,
+                          sets: tuple[str, ...]) -> None:
+        """Raise QPMPInfeasibleError, naming the DOF, quantity and sample, if a row the goal fixes breaks a limit."""
+        fixed = plan.fixed
+        values = fixed.coefficients @ rhs  # (F, D)
+        broken = (values > hi[fixed.index] + self.tol) | (values < lo[fixed.index] - self.tol)
+        if broken.any():
+            row, dof = np.argwhere(broken)[0]
+            index = int(fixed.index[row])
+            quantity, sample = plan.sample_of_row(index)
+            value = values[row, dof] + offset[index, dof]
+            low, high = lo[index, dof] + offset[index, dof], hi[index, dof] + offset[index, dof]
+            raise QPMPInfeasibleError(int(dof), sets, f"the {quantity} at sample {sample} (t = {plan.t[sample]:.4g} s) "
+                                      f"is fixed by the start, end or via-points to {value:.6g}, outside the limits "
+                                      f"[{low:.6g}, {high:.6g}]")
 
-    def _solve_limited(self, plan: _Plan, rhs: np.ndarray, weights: np.ndarray, lo: np.ndarray, hi: np.ndarray,
-                       outside: np.ndarray, method: str, sets: tuple[str, ...]) -> list[tuple[int, QPResult]]:
-        """Solve the DOFs ``outside`` their limits; returns ``(dof, result)`` pairs.
-
-        ``method`` is ``"active set"`` (each DOF's working set solved exactly on the cached KKT factorisation,
-        ``active_set.py``; a DOF whose working set does not settle goes on to PIQP's lazy scheme), ``"lazy PIQP"``
-        or ``"full PIQP"`` (every row at once, the baseline). PIQP reports infeasibility.
-        """
+    def _solve_limited(self, plan: Plan, rhs: np.ndarray, weights: np.ndarray, values: np.ndarray, lo: np.ndarray,
+                       hi: np.ndarray, outside: np.ndarray, sets: tuple[str, ...]) -> list[tuple[int, QPResult]]:
+        """Solve the DOFs ``outside`` their limits (lazy scheme, or every row to PIQP); ``(dof, result)`` pairs."""
         dofs = np.flatnonzero(outside)
-        results: dict[int, QPResult] = {}
-        rows0 = None
-        if method == "active set":
-            values = plan.limit_free[:, dofs] + plan.limit_response @ rhs[:, dofs]
-            visited = {}
-            for column, dof in enumerate(dofs):
-                found = solve_active_set(plan.row_cache, lo[:, dof], hi[:, dof], plan.limit_groups, weights[:, dof],
-                                         values[:, column], tol=self.tol)
-                if found.settled:
-                    results[int(dof)] = QPResult(found.x, found.rows, found.rounds, method="active set")
-                else:
-                    visited[int(dof)] = found.rows
-            rows0 = list(visited.values())
-        pending = np.array([dof for dof in dofs if int(dof) not in results], dtype=int)
-        if pending.size:
-            scale = (self.demo.duration / plan.t[-1]) ** 2
-            args = (plan.hessian, -scale * self.theta[:, pending], plan.equality, rhs[:, pending], plan.limit_rows,
-                    lo[:, pending], hi[:, pending])
-            outcome = (solve_lazy(*args, weights[:, pending], rows0=rows0, groups=plan.limit_groups,
-                                  neighbourhood=self.neighbourhood, tol=self.tol)
-                       if method != "full PIQP" else solve_full(*args))
-            for dof, result in zip(pending, outcome):
-                if isinstance(result, InfeasibleQP):
-                    raise QPMPInfeasibleError(int(dof), sets, str(result))
-                results[int(dof)] = result
-        return sorted(results.items())
+        qp = plan.limited_qp
+        costs = -self.theta[:, dofs] * (self.demo.duration / plan.t[-1]) ** 2
+        if self.lazy:
+            outcome = solve_lazy(qp, costs, rhs[:, dofs], lo[:, dofs], hi[:, dofs], weights[:, dofs],
+                                 values[:, dofs], neighbourhood=self.neighbourhood, tol=self.tol)
+        else:
+            rows = qp.candidate
+            outcome = solve_full(qp.hessian, costs, qp.equality, rhs[:, dofs], qp.rows[rows], lo[rows][:, dofs],
+                                 hi[rows][:, dofs])
+            outcome = [result if isinstance(result, InfeasibleQP)
+                       else QPResult(result.x, np.flatnonzero(rows)[result.rows], result.rounds, result.method)
+                       for result in outcome]
+        results = []
+        for dof, result in zip(dofs, outcome):
+            if isinstance(result, InfeasibleQP):
+                raise QPMPInfeasibleError(int(dof), sets, str(result))
+            results.append((int(dof), result))
+        return results
 
 
 def _bounds_array(name: str, value, dofs: int) -> np.ndarray:

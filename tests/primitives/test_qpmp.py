@@ -4,6 +4,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from rskills.primitives.demo import differentiate, thesis_demonstration
+from rskills.primitives.lazy_qp import Method
 from rskills.primitives.qpmp import QPMP, Limits, QPMPInfeasibleError, ViaPoint
 
 DEMO = thesis_demonstration()
@@ -40,7 +41,7 @@ def test_position_limits_hold_where_the_unconstrained_qp_leaves_them(qpmp):
     sol = qpmp.generate(DEMO.q[0], DEMO.qd[0], -1.0, 10.0, 1.0, limits=Limits.symmetric(position=2.0))
     assert np.all(np.abs(sol.trajectory.q) <= 2.0 + TOL)
     assert_ends(sol, -1.0, 10.0)
-    assert sol.rounds[0] >= 1 and sol.methods == ("active set",)
+    assert sol.rounds[0] >= 1 and sol.methods == (Method.LAZY,)
 
 
 def test_lazy_constraints_equal_the_full_qp():
@@ -52,25 +53,7 @@ def test_lazy_constraints_equal_the_full_qp():
     np.testing.assert_allclose(lazy.trajectory.q, full.trajectory.q, atol=1e-7)
     np.testing.assert_allclose(lazy.trajectory.qdd, full.trajectory.qdd, atol=1e-5)
     assert max(len(r) for r in lazy.rows) < 0.1 * min(len(r) for r in full.rows)
-    assert set(full.methods) == {"PIQP"}
-
-
-def test_piqp_lazy_fallback_equals_the_full_qp():
-    from rskills.primitives.lazy_qp import solve_full, solve_lazy
-
-    qpmp = QPMP(DEMO)
-    plan = qpmp.plan(1.0)
-    free = qpmp.generate(DEMO.q[0], DEMO.qd[0], -1.0, 10.0, 1.0)
-    rhs = np.array([[-1.0 - DEMO.q[0, 0] - DEMO.qd[0, 0]], [10.0 - DEMO.qd[0, 0]]])
-    lo = np.full((plan.limit_rows.shape[0], 1), -np.inf)
-    hi = np.full_like(lo, np.inf)
-    lo[: plan.t.size] = -2.0 - (DEMO.q[0, 0] + plan.t[:, None] * DEMO.qd[0, 0])
-    hi[: plan.t.size] = 2.0 - (DEMO.q[0, 0] + plan.t[:, None] * DEMO.qd[0, 0])
-    args = (plan.hessian, -(DEMO.duration / 1.0) ** 2 * qpmp.theta, plan.equality, rhs, plan.limit_rows, lo, hi)
-    (lazy,) = solve_lazy(*args, free.weights, groups=plan.limit_groups)
-    (full,) = solve_full(*args)
-    assert lazy.method == "PIQP" and lazy.rounds >= 1 and lazy.rows.size < 100
-    np.testing.assert_allclose(plan.pos @ lazy.x, plan.pos @ full.x, atol=1e-7)
+    assert set(lazy.methods) == {Method.LAZY} and set(full.methods) == {Method.FULL}
 
 
 def test_via_point_is_met(qpmp):
@@ -102,11 +85,11 @@ def test_all_dofs_in_one_call_equal_one_call_per_dof():
 
 def test_plans_are_cached_per_duration(qpmp):
     qpmp.generate(0.0, 0.0, 1.0, 0.0, 0.7)
-    n = len(qpmp._plans)
+    n = len(qpmp.cached_plans)
     qpmp.generate(0.3, 1.0, -1.0, 2.0, 0.7)
-    assert len(qpmp._plans) == n
+    assert len(qpmp.cached_plans) == n
     qpmp.generate(0.3, 1.0, -1.0, 2.0, 0.75)
-    assert len(qpmp._plans) == n + 1
+    assert len(qpmp.cached_plans) == n + 1
 
 
 def test_infeasible_limits_name_the_dof_and_constraints():
@@ -149,7 +132,7 @@ def test_the_plan_cache_is_bounded():
     qpmp = QPMP(DEMO, max_plans=3)
     for tf in (0.5, 0.6, 0.7, 0.8, 0.6):
         qpmp.generate(0.0, 0.0, 1.0, 0.0, tf)
-    assert list(qpmp._plans) == [(0.7, ()), (0.8, ()), (0.6, ())]
+    assert qpmp.cached_plans == ((0.7, ()), (0.8, ()), (0.6, ()))
 
 
 DEMO6 = differentiate(DEMO.t, DEMO.q * np.linspace(1.0, 1.2, 6) + np.linspace(-0.1, 0.1, 6))

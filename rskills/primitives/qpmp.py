@@ -312,7 +312,7 @@ class QPMP:
             value = values[row, dof] + offset[index, dof]
             low, high = lo[index, dof] + offset[index, dof], hi[index, dof] + offset[index, dof]
             raise QPMPInfeasibleError(int(dof), sets, f"the {quantity} at sample {sample} (t = {plan.t[sample]:.4g} s) "
-                                      f"is fixed by the start, end or via-points to {value:.6g}, outside the limits "
+                                      f"is fixed by the {fixed.source[row]} to {value:.6g}, outside the limits "
                                       f"[{low:.6g}, {high:.6g}]")
 
     def _solve_limited(self, plan: Plan, rhs: np.ndarray, weights: np.ndarray, values: np.ndarray, lo: np.ndarray,

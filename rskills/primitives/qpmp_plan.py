@@ -40,10 +40,13 @@ class FixedRows:
         Which limit rows.
     coefficients : ndarray, shape (F, m)
         Their combination of the equality rows.
+    source : tuple of str, length F
+        What fixes each: ``"start"``, ``"end"`` or ``"via-point"``.
     """
 
     index: np.ndarray
     coefficients: np.ndarray
+    source: tuple[str, ...]
 
 
 @dataclass
@@ -165,22 +168,27 @@ def fixed_rows(t: np.ndarray, t_cut: float, equality_is_position: np.ndarray, vi
     end_position, end_velocity = np.eye(m)[0], np.eye(m)[1]
     index: list[int] = [position, velocity]
     coefficients: list[np.ndarray] = [np.zeros(m), np.zeros(m)]  # ψ″(0) = ψ′(0) = 0
+    source = ["start", "start"]
     for k in np.flatnonzero(t >= t_cut):  # on or after the cut: the end state, held
         index += [position + k, velocity + k]
         coefficients += [end_position - (t[-1] - t[k]) * end_velocity, end_velocity]
+        source += ["end", "end"]
         if t[k] > t_cut:
             index.append(acceleration + k)
             coefficients.append(np.zeros(m))
+            source.append("end")
             if k >= 1 and t[k - 1] > t_cut:
                 index.append(jerk + k)
                 coefficients.append(np.zeros(m))
+                source.append("end")
     for row, k in zip(range(2, m), via_samples):  # via-points on a sample before the cut (after it: dependent)
         if k >= 0:
             index.append((position if equality_is_position[row] else velocity) + int(k))
             coefficients.append(np.eye(m)[row])
+            source.append("via-point")
     index_array = np.array(index, dtype=int)
-    order = np.unique(index_array, return_index=True)[1]  # a via-point's row is listed once
-    return FixedRows(index_array[order], np.array(coefficients)[order])
+    first = np.unique(index_array, return_index=True)[1]
+    return FixedRows(index_array[first], np.array(coefficients)[first], tuple(source[i] for i in first))
 
 
 def check_duration(tf: float) -> None:

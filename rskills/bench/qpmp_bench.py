@@ -26,7 +26,7 @@ import numpy as np
 import piqp
 
 from rskills.primitives.demo import thesis_demonstration
-from rskills.primitives.qpmp import QPMP, Limits, QPMPSolution
+from rskills.primitives.qpmp import QPMP, Limits, QPMPInfeasibleError, QPMPSolution
 from rskills.primitives.trajectory import Trajectory
 
 SCALES = np.array([1.0, 1.04, 1.08, 1.12, 1.16, 1.2])
@@ -63,8 +63,13 @@ def measure(fn: Callable[[], object], repeats: int, warmup: int = 1) -> dict:
         start = time.perf_counter()
         fn()
         times.append(time.perf_counter() - start)
-    return {"seconds_median": statistics.median(times), "seconds_min": min(times),
-            "seconds_mean": statistics.fmean(times), "repeats": repeats, "warmup": warmup}
+    return summarise(times) | {"warmup": warmup}
+
+
+def summarise(times: list[float]) -> dict:
+    """``seconds_median``, ``seconds_p90``, ``seconds_min``, ``seconds_mean`` and ``repeats`` of ``times`` [s]."""
+    return {"seconds_median": statistics.median(times), "seconds_p90": float(np.percentile(times, 90)),
+            "seconds_min": min(times), "seconds_mean": statistics.fmean(times), "repeats": len(times)}
 
 
 # ---------------------------------------------------------------------------------------------------- problem
@@ -278,7 +283,7 @@ def bench_limits(repeats: int = 50, full_repeats: int = 3, cvxopt_repeats: int =
                     "free_solution_violates": free_violations,
                     "lazy_rounds_per_dof": list(lazy.rounds),
                     "lazy_limit_rows_per_dof": [len(r) for r in lazy.rows],
-                    "lazy_methods_per_dof": list(lazy.methods),
+                    "lazy_methods_per_dof": [method.value for method in lazy.methods],
                     "varied_goals": "pf + U(-0.1, 0.1) rad, vf + U(-1, 1) rad/s per DOF, a new goal per call",
                     "same_goal_every_call_seconds_median": repeated["seconds_median"]},
         "ours": {"label": "QPMP(demo).generate, lazy constraints, a new goal per call", **ours},
@@ -300,3 +305,105 @@ def _describe(prob: Problem, solution: QPMPSolution) -> dict:
     return {"dofs": prob.demo.dofs, "samples": int(solution.trajectory.t.size), "n_basis": N_BASIS,
             "tf_seconds": prob.tf, "demo_scales": SCALES.tolist(), "demo_offsets_rad": OFFSETS.tolist(),
             "goal": "pf = demo end + (-1.0) rad, vf = 10 rad/s, start at rest at the demo start"}
+
+
+# ------------------------------------------------------------------------------------------------ hard case
+
+HARD_LIMITS = {"position": 1.6, "velocity": 10.0, "acceleration": 150.0, "jerk": 1e4}
+"""Symmetric limits of the hard case [rad, rad/s, rad/s², rad/s³]: each kind binds on some of its goals."""
+HARD_SEED = 2016
+HARD_DURATIONS = np.round(np.arange(0.6, 1.0 + 1e-9, 0.05), 2)
+"""The hard case's durations [s], drawn per goal (nine plans, all cached after their first goal)."""
+
+
+def hard_goals(count: int, seed: int = HARD_SEED) -> list[tuple]:
+    """``count`` random 6-DOF goals ``(p0, v0, pf, vf, tf)`` for the hard case, from ``seed``.
+
+    Start within 0.3 rad of the demonstration's start at rest; end 1.5 rad below to 0.5 rad above its end at
+    U(-8, 8) rad/s; duration from ``HARD_DURATIONS``.
+    """
+    demo = six_dof_demo()
+    rng = np.random.default_rng(seed)
+    goals = []
+    for _ in range(count):
+        tf = float(rng.choice(HARD_DURATIONS))
+        p0 = demo.q[0] + rng.uniform(-0.3, 0.3, 6)
+        pf = demo.q[-1] + rng.uniform(-1.5, 0.5, 6)
+        goals.append((p0, np.zeros(6), pf, rng.uniform(-8.0, 8.0, 6), tf))
+    return goals
+
+
+def _timed(qpmp: QPMP, goal: tuple, limits: Limits) -> tuple[float, QPMPSolution | None]:
+    start = time.perf_counter()
+    try:
+        solution = qpmp.generate(*goal, limits=limits)
+    except QPMPInfeasibleError:
+        solution = None
+    return time.perf_counter() - start, solution
+
+
+def _binding(solution: QPMPSolution) -> list[bool]:
+    """Per quantity of ``HARD_LIMITS``, whether it is active (within 1e-6 of its bound) somewhere."""
+    traj = solution.trajectory
+    jerk = np.diff(traj.qdd, axis=0) / np.diff(traj.t)[:, None]
+    return [bool(np.any(np.abs(np.abs(values) - HARD_LIMITS[name]) < 1e-6))
+            for name, values in zip(HARD_LIMITS, (traj.q, traj.qd, traj.qdd, jerk))]
+
+
+def bench_limits_hard(goals: int = 50, full_goals: int | None = None) -> dict:
+    """6-DOF QPMP on ``goals`` random goals where all four kinds of limit bind: lazy (DAQP) against full PIQP.
+
+    Each goal's plan is made warm by an untimed equality-only call first (what a learning loop's cache holds);
+    the first limited call of each duration, which whitens its rows, is reported apart. Seconds per 6-DOF call.
+    The full PIQP solve is timed on the first ``full_goals`` goals (all by default), the same run.
+    """
+    demo = six_dof_demo()
+    limits = Limits.symmetric(**HARD_LIMITS)
+    problems = hard_goals(goals)
+    full_goals = goals if full_goals is None else full_goals
+    lazy_qpmp, full_qpmp = QPMP(demo, n_basis=N_BASIS), QPMP(demo, n_basis=N_BASIS, lazy=False)
+    cold = []
+    for tf in HARD_DURATIONS:  # whiten every duration's rows once, untimed in the median
+        goal = next((g for g in problems if g[4] == tf), None)
+        if goal is not None:
+            lazy_qpmp.generate(*goal)
+            cold.append(_timed(lazy_qpmp, goal, limits)[0])
+    lazy_runs = [_timed(lazy_qpmp, goal, limits) for goal in problems]
+    full_runs = []
+    for goal in problems[:full_goals]:
+        full_qpmp.generate(*goal)
+        full_runs.append(_timed(full_qpmp, goal, limits))
+    ours, full = summarise([t for t, _ in lazy_runs]), summarise([t for t, _ in full_runs])
+    pairs = list(zip(lazy_runs, full_runs))
+    same_outcome = sum((a is None) == (b is None) for (_, a), (_, b) in pairs)
+    solved = [(a, b) for (_, a), (_, b) in pairs if a is not None and b is not None]
+    difference = max((float(np.abs(a.trajectory.q - b.trajectory.q).max()) for a, b in solved), default=float("nan"))
+    binds = np.array([_binding(b) for _, b in solved]) if solved else np.zeros((0, 4), dtype=bool)
+    methods = [m.value for _, a in lazy_runs if a is not None for m in a.methods]
+    full_median_per_goal = full["seconds_median"]
+    speedup_target, seconds_target, agreement_target = 10.0, 5e-3, 1e-6
+    baseline = {"label": "QPMP(demo, lazy=False): every row to PIQP", **full,
+                "speedup_median": full_median_per_goal / ours["seconds_median"],
+                "speedup_min": full["seconds_min"] / ours["seconds_min"]}
+    return {
+        "title": "QPMP, 6 DOF, hard case: 50 random goals, position/velocity/acceleration/jerk limits all binding",
+        "problem": {"goals": goals, "seed": HARD_SEED, "limits": dict(HARD_LIMITS),
+                    "durations_seconds": HARD_DURATIONS.tolist(), "n_basis": N_BASIS,
+                    "goal": "p0 = demo start + U(-0.3, 0.3), v0 = 0, pf = demo end + U(-1.5, 0.5), vf = U(-8, 8)",
+                    "infeasible_goals_lazy": sum(a is None for _, a in lazy_runs),
+                    "same_outcome_as_full": f"{same_outcome} of {len(pairs)}",
+                    "goals_where_each_limit_binds": dict(zip(HARD_LIMITS, binds.sum(axis=0).tolist())),
+                    "lazy_methods": {m: methods.count(m) for m in sorted(set(methods))},
+                    "first_call_per_duration_seconds_median": statistics.median(cold) if cold else None},
+        "ours": {"label": "QPMP(demo).generate, lazy constraints on DAQP, warm plan", **ours},
+        "baselines": {"piqp_full": baseline},
+        "agreement": {"lazy_vs_full_max_abs_dq_rad": difference},
+        "targets": [
+            {"text": "ours ≤ 5 ms (median)", "baseline": "piqp_full", "seconds_max": seconds_target,
+             "met": ours["seconds_median"] <= seconds_target},
+            {"text": "≥ 10× faster than full PIQP", "baseline": "piqp_full", "speedup_min": speedup_target,
+             "met": baseline["speedup_median"] >= speedup_target},
+            {"text": "equal to the full solve to 1e-6 rad", "baseline": "piqp_full",
+             "met": bool(difference <= agreement_target) and same_outcome == len(pairs)},
+        ],
+    }

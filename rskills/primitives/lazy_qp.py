@@ -109,6 +109,11 @@ def solve_full(H, C, E, B, G, LO, HI, eps: float = PIQP_EPS) -> list[QPResult | 
     return outcome
 
 
+def violated_rows(violation: np.ndarray, groups: np.ndarray) -> np.ndarray:
+    """The rows to add for ``violation`` (> 0 where violated), shape (r,): every violated row."""
+    return np.flatnonzero(violation > 0)
+
+
 @dataclass(frozen=True)
 class LimitedQP:
     """The shared part of a batch of QPs ``min ½ wᵀHw + cᵀw  s.t.  E w = e,  lo ≤ G w ≤ hi``.
@@ -153,6 +158,11 @@ class LimitedQP:
     def white_rows(self) -> np.ndarray:
         """``G R⁻¹``, shape (r, n)."""
         return self.whiten_rows(self.rows)
+
+    @cached_property
+    def white_rows_t(self) -> np.ndarray:
+        """``(G R⁻¹)ᵀ``, C-contiguous, shape (n, r): for the rows' values of a batch, ``Uᵀ @ white_rows_t``."""
+        return np.ascontiguousarray(self.white_rows.T)
 
     @cached_property
     def row_norms(self) -> np.ndarray:
@@ -210,6 +220,9 @@ def _working_set(qp: LimitedQP, rows: np.ndarray, e: np.ndarray, lo: np.ndarray,
                        sense)
 
 
+KKT_TOL = 1e-10
+"""Relative tolerance of the KKT check of a DAQP answer (its residuals measure ~1e-14 on the bench's hard case)."""
+
 DAQP_SETTINGS = {"primal_tol": 1e-10, "iter_limit": 2000}
 """DAQP's settings for a working set: feasibility to 1e-10 in the scaled rows' units (distance in u)."""
 
@@ -228,7 +241,7 @@ def _solve_working_set(qp: LimitedQP, c_white: np.ndarray, c: np.ndarray, e: np.
                                   **DAQP_SETTINGS)
     if flag >= 1:
         u, lam = np.asarray(u), np.asarray(info["lam"])
-        if _kkt_certified(u, c_white, ws.A, lam, ws.low, ws.high, 1e-8):
+        if _kkt_certified(u, c_white, ws.A, lam, ws.low, ws.high, KKT_TOL):
             return u, lam, Method.LAZY
     w = solve_piqp(qp.hessian, c, qp.equality, e, qp.rows[rows], lo[rows], hi[rows])
     return qp.factor @ w, np.zeros(ws.A.shape[0]), Method.LAZY_PIQP
@@ -285,7 +298,7 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         violation = np.maximum(values[pending] - high[pending], low[pending] - values[pending]) - tol
         violation[excluded[pending]] = 0.0
         for k, violated in zip(pending, violation):
-            new = np.flatnonzero(violated > 0) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
+            new = violated_rows(violated, qp.groups) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
             if new.size == 0:
                 rows = np.flatnonzero(excluded[k] & qp.candidate)
                 outcome[k] = QPResult(solve_triangular(qp.factor, U[:, k]), rows, rounds, methods[k])
@@ -307,5 +320,5 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         pending = [k for k in range(K) if outcome[k] is None]
         if not pending:
             return outcome
-        values[pending] = U[:, pending].T @ qp.white_rows.T
+        values[pending] = U[:, pending].T @ qp.white_rows_t
         rounds += 1

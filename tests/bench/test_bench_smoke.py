@@ -7,7 +7,7 @@ import pytest
 from rskills.bench.__main__ import main
 from rskills.bench.report import render_markdown
 
-TABLE_CASES = ("qpmp_equality", "qpmp_limits", "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
+TABLE_CASES = ("qpmp_equality", "qpmp_limits", "qpmp_limits_hard", "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
                "sim_trial")
 """Cases with a speed goal from the issues; the others (hitting_dmp, crkr_add_per_output, anms_incremental, the
 imitation-trial logging rows) are
@@ -54,6 +54,9 @@ def test_lazy_and_full_solutions_agree(quick_run):
     assert limits["agreement"]["lazy_vs_full_max_abs_dq_rad"] < 1e-6
     assert all(rounds >= 1 for rounds in limits["problem"]["lazy_rounds_per_dof"])  # active for every DOF
     assert results["cases"]["qpmp_equality"]["baselines"]["piqp_direct"]["max_abs_dw_vs_ours"] < 1e-6
+    hard = results["cases"]["qpmp_limits_hard"]
+    assert hard["agreement"]["lazy_vs_full_max_abs_dq_rad"] < 1e-6
+    assert hard["problem"]["same_outcome_as_full"] == "3 of 3"
 
 
 def test_markdown_has_the_table(quick_run):

@@ -298,7 +298,8 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         violation = np.maximum(values[pending] - high[pending], low[pending] - values[pending]) - tol
         violation[excluded[pending]] = 0.0
         for k, violated in zip(pending, violation):
-            new = violated_rows(violated, qp.groups) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
+            new = (violated_rows(violated, qp.groups) if rounds < max_rounds
+                   else np.flatnonzero(bounded[k] & ~excluded[k]))
             if new.size == 0:
                 rows = np.flatnonzero(excluded[k] & qp.candidate)
                 outcome[k] = QPResult(solve_triangular(qp.factor, U[:, k]), rows, rounds, methods[k])

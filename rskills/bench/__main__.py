@@ -20,20 +20,20 @@ from rskills.logs.provenance import package_versions
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO_ROOT / "results" / "bench"
-PACKAGES = ("numpy", "scipy", "piqp", "daqp", "cvxopt", "movement-primitives", "mcap", "protobuf", "mujoco",
+PACKAGES = ("numpy", "scipy", "piqp", "daqp", "proxsuite", "cvxopt", "movement-primitives", "mcap", "protobuf", "mujoco",
             "dm-control")
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 REPEATS = {
     "full": {"equality": {"repeats": 5000, "piqp_repeats": 500, "cvxopt_repeats": 50},
              "limits": {"repeats": 200, "full_repeats": 5, "cvxopt_repeats": 3},
-             "limits_hard": {"goals": 50},
+             "limits_hard": {"goals": 50}, "working_sets": {"goals": 10, "repeats": 3},
              "logging": {"trials": 100, "warmup": 2}, "logging_tt": {"trials": 60, "warmup": 2},
              "crkr": {"repeats": 200, "refit_repeats": 10}, "gp": {"repeats": 3, "baseline_repeats": 1},
              "anms": {}, "anms_incremental": {}, "ekf": {}, "sim": {"repeats": 20, "composer_repeats": 5}},
     "quick": {"equality": {"repeats": 20, "piqp_repeats": 2, "cvxopt_repeats": 1},
               "limits": {"repeats": 2, "full_repeats": 1, "cvxopt_repeats": 1},
-              "limits_hard": {"goals": 3},
+              "limits_hard": {"goals": 3}, "working_sets": {"goals": 2, "repeats": 1},
               "logging": {"trials": 3, "warmup": 1}, "logging_tt": {"trials": 2, "warmup": 1},
               "crkr": {"repeats": 5, "refit_repeats": 1}, "gp": {"repeats": 1, "baseline_repeats": 1, "n": 100},
               "anms": {"repeats": 1, "naive_sizes": (500, 1000, 2000), "naive_repeats": 1},
@@ -103,6 +103,7 @@ def run(quick: bool = False) -> dict:
     steps = (("qpmp_equality", lambda: qpmp_bench.bench_equality(**repeats["equality"])),
              ("qpmp_limits", lambda: qpmp_bench.bench_limits(**repeats["limits"])),
              ("qpmp_limits_hard", lambda: qpmp_bench.bench_limits_hard(**repeats["limits_hard"])),
+             ("qpmp_working_sets", lambda: qpmp_bench.bench_working_set_solvers(**repeats["working_sets"])),
              ("hitting_dmp", lambda: hitting_dmp(quick)),
              ("logging_trial", lambda: logging_bench.bench_logging(**repeats["logging"], limited=True)),
              ("logging_trial_equality_plan", lambda: logging_bench.bench_logging(**repeats["logging"],

@@ -407,3 +407,94 @@ def bench_limits_hard(goals: int = 50, full_goals: int | None = None) -> dict:
              "met": bool(difference <= agreement_target) and same_outcome == len(pairs)},
         ],
     }
+
+
+# --------------------------------------------------------------------------------------- working-set solvers
+
+def _proxsuite_solve(H, c, E, e, G, lo, hi, eps: float) -> np.ndarray | None:
+    """One dense proxsuite (ProxQP) solve, cold; None unless it reports PROXQP_SOLVED. ImportError without it."""
+    import proxsuite
+
+    qp = proxsuite.proxqp.dense.QP(H.shape[0], E.shape[0], G.shape[0])
+    qp.settings.eps_abs, qp.settings.eps_rel, qp.settings.verbose = eps, 0.0, False
+    qp.init(H, c, E, e, G, lo, hi)
+    qp.solve()
+    solved = qp.results.info.status == proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
+    return np.array(qp.results.x) if solved else None
+
+
+def bench_working_set_solvers(goals: int = 10, repeats: int = 3) -> dict:
+    """The final working sets of the hard case's first ``goals`` goals, solved by DAQP (as ``lazy_qp`` does),
+    proxsuite and PIQP: seconds per working set, and the largest weight difference from PIQP.
+
+    How the lazy scheme's solver was chosen: the same problems, each solver cold per working set (as the lazy
+    scheme calls it), DAQP in the whitened coordinates ``lazy_qp`` gives it, the others in the original ones.
+    """
+    from rskills.primitives import lazy_qp
+
+    demo = six_dof_demo()
+    limits = Limits.symmetric(**HARD_LIMITS)
+    qpmp = QPMP(demo, n_basis=N_BASIS)
+    problems = []
+    for goal in hard_goals(goals):
+        try:
+            solution = qpmp.generate(*goal, limits=limits)
+        except QPMPInfeasibleError:
+            continue
+        p0, v0, pf, vf, tf = goal
+        plan = qpmp.plan(tf)
+        lo, hi, _ = qpmp._bounds(limits, plan, p0, v0)
+        rhs = np.stack([pf - p0 - tf * v0, vf - v0])
+        cost = -(demo.duration / tf) ** 2 * qpmp.theta
+        for dof, rows in enumerate(solution.rows):
+            if rows.size:
+                problems.append((plan.limited_qp, cost[:, dof], rhs[:, dof], lo[:, dof], hi[:, dof], rows))
+
+    def daqp_solve(qp, c, e, lo, hi, rows):
+        c_white = np.linalg.solve(qp.factor.T, c)
+        u, _, _ = lazy_qp._solve_working_set(qp, c_white, c, e, lo, hi, rows, np.zeros(e.size + rows.size))
+        return np.linalg.solve(qp.factor, u)
+
+    def proxsuite_solve(qp, c, e, lo, hi, rows):  # the whitened, unit-row problem DAQP gets
+        ws = lazy_qp._working_set(qp, rows, e, lo, hi)
+        m = e.size
+        u = _proxsuite_solve(qp.identity, np.linalg.solve(qp.factor.T, c), ws.A[:m], ws.low[:m], ws.A[m:],
+                             ws.low[m:], ws.high[m:], EPS)
+        return None if u is None else np.linalg.solve(qp.factor, u)
+
+    solvers = {
+        "daqp": daqp_solve,
+        "proxsuite": proxsuite_solve,
+        "piqp": lambda qp, c, e, lo, hi, rows: lazy_qp.solve_piqp(qp.hessian, c, qp.equality, e, qp.rows[rows],
+                                                                  lo[rows], hi[rows], EPS),
+    }
+    results = {}
+    reference = [solvers["piqp"](*problem) for problem in problems]
+    for name, solve in solvers.items():
+        try:
+            answers = [solve(*problem) for problem in problems]
+        except ImportError as error:
+            results[name] = {"label": name, "available": False, "reason": str(error)}
+            continue
+        times = []
+        for problem in problems:
+            start = time.perf_counter()
+            for _ in range(repeats):
+                solve(*problem)
+            times.append((time.perf_counter() - start) / repeats)
+        solved = [(a, b) for a, b in zip(answers, reference) if a is not None]
+        results[name] = {"label": f"{name}, cold, per working set", **summarise(times),
+                         "solved": f"{len(solved)} of {len(problems)} (the rest reported infeasible)",
+                         "max_abs_dw_vs_piqp": max((float(np.abs(a - b).max()) for a, b in solved), default=None)}
+    ours = results.pop("daqp")
+    for name in results:
+        if results[name].get("available", True):
+            results[name]["speedup_median"] = results[name]["seconds_median"] / ours["seconds_median"]
+    return {
+        "title": "QPMP working-set solvers: the hard case's final working sets, DAQP against proxsuite and PIQP",
+        "problem": {"working_sets": len(problems), "rows_median": float(np.median([p[-1].size for p in problems])),
+                    "rows_max": int(max(p[-1].size for p in problems)), "n_basis": N_BASIS},
+        "ours": ours,
+        "baselines": results,
+        "targets": [],
+    }

@@ -96,7 +96,7 @@ class Plan:
     motion_response: np.ndarray
     fixed: FixedRows
 
-    @property
+    @cached_property
     def motion_rows(self) -> np.ndarray:
         """``[ψ″; ψ′; ψ]`` at the samples, (3, T, N): weights to position, velocity, acceleration."""
         return np.stack([self.double_integrals, self.integrals, self.gaussians])

@@ -14,6 +14,10 @@ seed: 0
 run_name: default
 
 hydra:
+  callbacks:
+    # every value's range and each schema's cross-field rules, before the run directory exists (experiments/validate.py)
+    validate:
+      _target_: experiments.validate.ValidateAtStart
   run:
     dir: results/runs/${experiment.name}/${run_name}
   sweep:
@@ -23,4 +27,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [experiment, hydra/launcher, hydra.launcher.n_jobs, hydra.sweep.dir, logging.rerun, logging.progress, run_name]
+        exclude_keys: [experiment, hydra/launcher, hydra.launcher.n_jobs, hydra.sweep.dir, logging.rerun, logging.rerun_addr, logging.progress, run_name]

@@ -1,6 +1,7 @@
 """A replay made for looking: :func:`rskills.logs.replay.replay` with what only the run's MJCF can draw.
 
-``python -m rskills.figures replay RUN [--save out.rrd] [--camera-trials N]`` (``make replay``). On top of the log's
+``python -m rskills.figures replay RUN [--save [OUT.rrd]] [--addr HOST:PORT] [--camera-trials N]`` (``make replay``;
+the viewer, the address and where ``--save`` writes are :mod:`rskills.logs.replay`'s). On top of the log's
 records (:mod:`rskills.logs.rerun_view`: trial timelines, joint panels one swing at a time, learning curves), a
 striker run's replay gets
 
@@ -19,11 +20,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+import rskills.logs.replay as log_replay
 from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
 from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
 from rskills.logs import LogReader
-from rskills.logs.replay import replay as replay_log
-from rskills.logs.replay import resolve_log
 from rskills.logs.rerun_view import RerunView, Solids
 
 CAMERA_FPS = 30.0
@@ -99,31 +99,31 @@ def camera_stream(scene: Scene, trials: list[int], size: tuple[int, int] = CAMER
     return extra
 
 
-def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS) -> Path | None:
-    """Replay ``run`` (directory or ``.mcap``) in Rerun with the arm's solids and the camera stream when it is a
-    striker run (its config names a simulated robot and it recorded trials); other runs replay as the log has them.
-    """
-    log = LogReader(resolve_log(run))
+def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS) -> dict:
+    """``arm`` and ``extra`` for :func:`rskills.logs.replay.replay` when ``run`` is a striker run (its config names a
+    simulated robot and it recorded trials; ``extra`` only then); none for the others (an imitation figure)."""
+    log = LogReader(log_replay.resolve_log(run))
     try:
         scene = Scene.from_config(log.config())
-    except ValueError:  # not a run of the simulated arm (an imitation figure)
-        return replay_log(run, save)
+    except ValueError:  # not a run of the simulated arm
+        return {}
     trials = camera_trials(log, camera_trials_n)
-    return replay_log(run, save, arm=arm_solids(scene), extra=camera_stream(scene, trials) if trials else None)
+    return {"arm": arm_solids(scene), "extra": camera_stream(scene, trials) if trials else None}
+
+
+def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS) -> Path | None:
+    """Replay ``run`` (directory or ``.mcap``) into the ``.rrd`` file ``save`` (a viewer if None) with the arm's
+    solids and the camera stream when it is a striker run."""
+    return log_replay.replay(run, save, **options(run, camera_trials_n))
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m rskills.figures replay", description=__doc__.splitlines()[0])
-    parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
-    parser.add_argument("--save", type=Path, default=None, help="write this .rrd file instead of a viewer")
-    parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS,
-                        help="recorded trials to render into the camera stream (the last ones)")
-    args = parser.parse_args(argv)
+    parser = argparse.ArgumentParser(add_help=False)
+    parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS)
+    args, rest = parser.parse_known_args(sys.argv[1:] if argv is None else argv)
     try:
-        out = replay(args.run, args.save, args.camera_trials)
-    except (FileNotFoundError, RenderError) as error:
+        return log_replay.main(rest, lambda run: options(run, args.camera_trials),
+                               prog="python -m rskills.figures replay [--camera-trials N]")
+    except RenderError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    if out is not None:
-        print(f"wrote {out}")
-    return 0

@@ -64,8 +64,8 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     assert [r.index for r in first.read("/trial/outcome")] == [r.index for r in trials]
     executed = first.read("/trial/executed")
     assert len(executed) == sum(int(r.outcome["executed"]) for r in trials)
-    rows = sum(chunk.num_rows for chunk in RrdReader(tmp_path / "a" / "log.rrd").stream()
-               if chunk.entity_path == "/trajectories/trial/executed/sim/angle/j0")
+    rows = sum(chunk.num_rows for chunk in RrdReader(tmp_path / "a" / "log.rrd").stream()  # one row: all 6 joints
+               if chunk.entity_path == "/trajectories/trial/executed/sim/angle" and not chunk.is_static)
     assert rows == sum(len(r.t) for r in executed)
     second = run(tmp_path / "b", *SHORT)
 

@@ -160,7 +160,7 @@ def piqp_equality_baseline(qpmp: QPMP, prob: Problem) -> Callable[[], tuple[np.n
             if status != piqp.PIQP_SOLVED:
                 raise RuntimeError(f"PIQP baseline failed on DOF {dof}: {status.name}")
             weights[:, dof] = solver.result.x
-        return weights, prob.p0 + plan.t[:, None] * prob.v0 + plan.pos @ weights
+        return weights, prob.p0 + plan.t[:, None] * prob.v0 + plan.double_integrals @ weights
 
     return solve
 
@@ -175,8 +175,8 @@ def cvxopt_baseline(qpmp: QPMP, prob: Problem) -> Callable[[], tuple[np.ndarray,
     from cvxopt import matrix, solvers
 
     plan, target = _sampled(qpmp, prob)
-    psi = plan.acc
-    equality = np.vstack([plan.pos[-1], plan.vel[-1]])
+    psi = plan.gaussians
+    equality = np.vstack([plan.double_integrals[-1], plan.integrals[-1]])
     options = {"show_progress": False}
 
     def solve() -> tuple[np.ndarray, np.ndarray]:
@@ -196,7 +196,7 @@ def cvxopt_baseline(qpmp: QPMP, prob: Problem) -> Callable[[], tuple[np.ndarray,
             if result["status"] != "optimal":
                 raise RuntimeError(f"CVXOPT baseline failed on DOF {dof}: {result['status']}")
             weights[:, dof] = np.asarray(result["x"]).ravel()
-        return weights, prob.p0 + plan.t[:, None] * prob.v0 + plan.pos @ weights
+        return weights, prob.p0 + plan.t[:, None] * prob.v0 + plan.double_integrals @ weights
 
     return solve
 

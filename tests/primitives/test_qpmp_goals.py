@@ -149,10 +149,13 @@ def _ulp(limits: Limits, direction: float) -> Limits:
 
 @settings(max_examples=15, deadline=None)
 @given(goal=GOALS)
-def test_one_ulp_on_the_limits_or_1e12_on_the_demonstration_changes_no_outcome(goal):
+def test_one_ulp_on_the_limits_or_the_rows_or_1e12_on_the_demonstration_changes_no_outcome(goal):
     reference = _outcome_class(_limited(QPMP(DEMO), goal, LIMITS))
     for direction in (-np.inf, np.inf):
         assert _outcome_class(_limited(QPMP(DEMO), goal, _ulp(LIMITS, direction))) == reference
+        # t_f one ulp away: every limit row (the basis scaled to t_f) moves by about an ulp
+        moved = (*goal[:4], float(np.nextafter(goal[4], direction)))
+        assert _outcome_class(_limited(QPMP(DEMO), moved, LIMITS)) == reference
     for scale in (1 - 1e-12, 1 + 1e-12):
         demo = Trajectory(DEMO.t, DEMO.q * scale, DEMO.qd * scale, DEMO.qdd * scale)
         assert _outcome_class(_limited(QPMP(demo), goal, LIMITS)) == reference

@@ -20,8 +20,8 @@ from rskills.logs.provenance import package_versions
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO_ROOT / "results" / "bench"
-PACKAGES = ("numpy", "scipy", "piqp", "daqp", "proxsuite", "cvxopt", "movement-primitives", "mcap", "protobuf", "mujoco",
-            "dm-control")
+PACKAGES = ("numpy", "scipy", "piqp", "daqp", "proxsuite", "cvxopt", "movement-primitives", "mcap", "protobuf",
+            "mujoco", "dm-control")
 THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 REPEATS = {

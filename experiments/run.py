@@ -5,7 +5,7 @@ run writes ``log.mcap`` (and ``config.yaml``, the resolved config) to
 ``results/runs/<experiment>/<run_name>/``, or one sub-directory per job of a sweep.
 
 Runs of the kinds in :data:`RESUMABLE` with ``experiment.resume`` (the default) resume: a finished run (``done``)
-is skipped, an interrupted one continues from its last completed epoch (:mod:`experiments.checkpoint`).
+is skipped, an interrupted one continues from its last completed epoch (:mod:`rskills.logs.resume`).
 """
 
 from __future__ import annotations
@@ -19,12 +19,16 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from experiments import checkpoint, decision, imitation, learning, schema, striker, tracking
+from experiments import imitation, learning, schema, striker, tracking
 from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES
 from rskills.logs import Recorder
+from rskills.logs.resume import CountingRecorder, RunDirectory
 from rskills.sim import robots
-from rskills.sim.robots import RobotSpec
+from rskills.sim.spec import RobotSpec
+from rskills.skill.demonstrations import SELECTIONS
+from rskills.skill.policy import KERNELS
+from rskills.skill.state import GATES
 
 log = logging.getLogger(__name__)
 
@@ -36,11 +40,14 @@ RUNNERS: dict[str, Callable[[DictConfig, Recorder, np.random.Generator], None]] 
     "striker": striker.run,
 }
 RESUMABLE = frozenset({"striker"})
-"""Kinds whose runner checkpoints every epoch: it takes a ``checkpoint.RunDirectory`` as a fourth argument."""
+"""Kinds whose runner checkpoints every epoch: it takes a ``rskills.logs.resume.RunDirectory`` as a fourth
+argument."""
 
 SIMULATED_KINDS = frozenset({"tracking", "striker"})
 """Kinds whose runner simulates the arm: they build ``Simulator(robot=...)`` from the config's robot, which must
 have a simulated body and six joints (the simulator's arms, and the striker's 13-D output)."""
+BACKENDS = ("fast", "composer")
+"""The choices of ``experiment.backend`` (the striker's trials on the raw-MuJoCo path or through dm_env)."""
 ONE_JOINT_KINDS = frozenset({"imitation"})
 """Kinds that plan a single joint."""
 
@@ -74,14 +81,15 @@ def check_config(cfg: DictConfig) -> RobotSpec:
         raise ValueError(f"{where} plans a single joint; robot {robot.name} has {robot.dofs} (use robot=one_dof)")
     choices = {"learner.variance": ([cfg.learner.variance], VARIANCES)}
     if kind == "tracking":
-        choices["experiment.gates"] = (exp.gates, tuple(tracking.GATES))
+        choices["experiment.gates"] = (exp.gates, tuple(GATES))
     if kind == "sparsification":
         choices["experiment.schemes"] = (exp.schemes, ("full", *SCHEMES))
     if kind == "striker":
         choices["learner.sparsification"] = ([cfg.learner.sparsification], ("none", *SCHEMES))
-        choices["experiment.state_source"] = ([exp.state_source], tuple(decision.SOURCES))
-        choices["experiment.demo_selection"] = ([exp.demo_selection], striker.DEMO_SELECTIONS)
-        choices["experiment.kernel"] = ([exp.kernel], striker.KERNELS)
+        choices["experiment.state_source"] = ([exp.state_source], striker.SOURCES)
+        choices["experiment.demo_selection"] = ([exp.demo_selection], SELECTIONS)
+        choices["experiment.kernel"] = ([exp.kernel], KERNELS)
+        choices["experiment.backend"] = ([exp.backend], BACKENDS)
     for key, (values, known) in choices.items():
         unknown = [v for v in values if v not in known]
         if unknown:
@@ -97,7 +105,8 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     kind = cfg.experiment.kind
     check_config(cfg)
     path = out_dir / "log.mcap"
-    run_dir = checkpoint.RunDirectory(out_dir, cfg) if kind in RESUMABLE else None
+    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
+    run_dir = RunDirectory(out_dir, resolved) if kind in RESUMABLE else None
     if run_dir is not None:
         if not cfg.experiment.resume:
             run_dir.clear()
@@ -108,8 +117,7 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
             run_dir.prepare()
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
-    recorder = Recorder if run_dir is None else checkpoint.CountingRecorder
+    recorder = Recorder if run_dir is None else CountingRecorder
     with recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
                   rerun=cfg.logging.rerun.value, chunk_size=cfg.logging.chunk_size,
                   compression=cfg.logging.compression) as rec:

@@ -15,7 +15,8 @@ from typing import Any
 from hydra.core.config_store import ConfigStore
 from omegaconf import MISSING
 
-from rskills.sim.robots import RobotSpec, get_robot
+from rskills.sim.robots import get_robot
+from rskills.sim.spec import RobotSpec
 
 
 class RerunMode(Enum):
@@ -237,14 +238,14 @@ class StrikerExperiment:
     """The table-tennis learning loop (Section VII, Fig. 9): CrKR maps the ball's state to the 13-D hitting goal.
 
     ``demonstrations`` successful scripted strikes start CrKR (``demo_selection`` "spread": the first throws of a
-    farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.sim.striker.spread_order`; "random": the
-    throws as drawn); each epoch has ``train_throws`` exploration
+    farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.skill.strike.spread_order`; "random": the
+    throws as drawn, :mod:`rskills.skill.demonstrations`); each epoch has ``train_throws`` exploration
     throws (only successful ones are added) and then the fixed test set of ``test_throws`` throws (mean policy).
     ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
     kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
     from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
     after the ball's first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and
-    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see ``experiments/decision.py``.
+    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see :mod:`rskills.skill.state`.
     """
 
     name: str = MISSING
@@ -263,12 +264,13 @@ class StrikerExperiment:
     mocap_noise: float = 0.002  # [m] per axis, for "ekf"
     mocap_outlier_rate: float = 0.03
     mocap_dropout_rate: float = 0.0
-    tracker_gate: str = "chi2"  # "chi2", "thesis" or "none" (experiments.tracking.GATES)
+    tracker_gate: str = "chi2"  # "chi2", "thesis" or "none" (rskills.skill.state.GATES)
     kernel: str = "thesis"
     record_last_epoch: bool = True  # record the executed trials of the last epoch's test set
     record_trials: int = 0  # also record every n-th trial (by index; 0: none)
     record_every: int = 1  # thin recorded trajectories: every k-th executed control block and planned sample
     resume: bool = True  # continue an interrupted run from its last completed epoch; skip a finished one
+    backend: str = "fast"  # trials on the raw-MuJoCo simulator ("fast") or through dm_env ("composer"): same records
 
 
 @dataclass

@@ -11,30 +11,13 @@ from collections.abc import Callable
 
 import numpy as np
 
+from rskills.primitives.demo import swing_demonstration
 from rskills.primitives.hitting_dmp import HittingDMP
 from rskills.primitives.trajectory import Trajectory
-
-HOME = [0.0, 0.52, 0.82, -0.2, 0.0, 0.09]
-PREPARE = [-0.14, 0.52, 0.82, 0.1645, 0.0, -0.0353]
-HIT = [0.17, 0.47, 0.86, -0.0822, 0.0, 0.1058]
-VIA_TIMES = [0.0, 0.01, 0.02, 0.1, 0.5, 0.51, 0.52]
-"""The thesis code's artificial swing (reference-values.md): home ×3, prepare, hit ×3 at these times [s]."""
 
 GOAL = np.array([0.0186, 0.2469, 0.3176, -0.1487, 0.6939, 0.2067])
 GOAL_VELOCITY = np.array([0.1796, -0.664, -0.218, 0.0832, -0.0216, 0.0089])
 """The first of the thesis's five initial CrKR samples: joint goal [rad] and velocity [rad/s] at the hit."""
-
-
-def swing_demonstration(dt: float = 0.001, duration: float = 0.5) -> Trajectory:
-    """The thesis code's 6-DOF demonstration: a least-squares 5th-order polynomial per joint through the via
-    poses, sampled every ``dt`` over ``[0, duration]`` with its exact derivatives."""
-    poses = np.array([HOME, HOME, HOME, PREPARE, HIT, HIT, HIT])
-    t = np.arange(round(duration / dt) + 1) * dt
-    q, qd, qdd = (np.empty((t.size, poses.shape[1])) for _ in range(3))
-    for j in range(poses.shape[1]):
-        poly = np.polynomial.Polynomial.fit(VIA_TIMES, poses[:, j], 5)
-        q[:, j], qd[:, j], qdd[:, j] = poly(t), poly.deriv(1)(t), poly.deriv(2)(t)
-    return Trajectory(t, q, qd, qdd)
 
 
 def _median_seconds(run: Callable[[], object], repeats: int) -> float:

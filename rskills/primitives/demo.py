@@ -1,4 +1,5 @@
-"""Demonstrations: the thesis's test signal, smoothing and differentiation (Section VI.F), resampling."""
+"""Demonstrations: the thesis's test signal and 6-DOF swing, smoothing and differentiation (Section VI.F),
+resampling."""
 
 from __future__ import annotations
 
@@ -22,6 +23,29 @@ def thesis_demonstration(dt: float = 0.001, duration: float = 1.0) -> Trajectory
     qd = 4 * t - w * np.sin(w * t) * (1 - t) - np.cos(w * t)
     qdd = 4 - w**2 * np.cos(w * t) * (1 - t) + 2 * w * np.sin(w * t)
     return Trajectory(t, q[:, None], qd[:, None], qdd[:, None])
+
+
+SWING_HOME = (0.0, 0.52, 0.82, -0.2, 0.0, 0.09)
+"""Home pose [rad] of the thesis code's artificial swing (the BioRob's home pose)."""
+SWING_PREPARE = (-0.14, 0.52, 0.82, 0.1645, 0.0, -0.0353)
+"""Backswing pose [rad] of the artificial swing."""
+SWING_HIT = (0.17, 0.47, 0.86, -0.0822, 0.0, 0.1058)
+"""Hitting pose [rad] of the artificial swing."""
+SWING_VIA_TIMES = (0.0, 0.01, 0.02, 0.1, 0.5, 0.51, 0.52)
+"""The artificial swing's via times [s]: home ×3, prepare, hit ×3 (docs/reference-values.md)."""
+
+
+def swing_demonstration(dt: float = 0.001, duration: float = 0.5) -> Trajectory:
+    """The thesis code's artificial 6-DOF swing: a least-squares 5th-order polynomial per joint through the via
+    poses (home ×3, prepare, hit ×3 at :data:`SWING_VIA_TIMES`), sampled every ``dt`` over ``[0, duration]`` with
+    its exact derivatives; q, q̇, q̈ (T, 6) [rad, rad/s, rad/s²]."""
+    poses = np.array([SWING_HOME, SWING_HOME, SWING_HOME, SWING_PREPARE, SWING_HIT, SWING_HIT, SWING_HIT])
+    t = np.arange(round(duration / dt) + 1) * dt
+    q, qd, qdd = (np.empty((t.size, poses.shape[1])) for _ in range(3))
+    for j in range(poses.shape[1]):
+        poly = np.polynomial.Polynomial.fit(SWING_VIA_TIMES, poses[:, j], 5)
+        q[:, j], qd[:, j], qdd[:, j] = poly(t), poly.deriv(1)(t), poly.deriv(2)(t)
+    return Trajectory(t, q, qd, qdd)
 
 
 def _uniform_step(t: np.ndarray) -> float:

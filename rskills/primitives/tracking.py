@@ -25,8 +25,11 @@ class AccelerationStep:
 def reference_at(reference: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Reference position, velocity and acceleration at times ``t``, each (len(t), D).
 
-    Linear interpolation between samples. After the reference ends it keeps its final velocity with zero
-    acceleration (Section VI.A: "after the final time both the DMP and the QP accelerations are set to zero").
+    The project's one sampling of a reference. Linear interpolation between samples; before the first sample the
+    first is held; after the reference ends it *extrapolates*: it keeps its final velocity with zero acceleration
+    (Section VI.A: "after the final time both the DMP and the QP accelerations are set to zero"). The simulated arm
+    never uses the extrapolation: it samples its swing within the swing's span and brakes after it
+    (:func:`rskills.sim.blocks.swing_at`, :func:`rskills.sim.blocks.follow_through`).
     """
     after = np.clip(t - reference.t[-1], 0.0, None)[:, None]
     inside = np.clip(t, reference.t[0], reference.t[-1])

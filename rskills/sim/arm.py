@@ -1,8 +1,7 @@
 """The BioRob X6 arm and its paddle: its constants (the one source of the BioRob's values) and its MJCF model.
 
-The constants below are the defaults of :data:`rskills.sim.robots.BIOROB`; :func:`arm_xml` builds the arm's MJCF
-from a :class:`~rskills.sim.robots.RobotSpec` (its limits), and :class:`rskills.sim.entities.Arm` makes it a
-composer entity.
+The constants below make :data:`BIOROB`, the robot's spec; :func:`arm_model` builds the arm's MJCF from a
+:class:`~rskills.sim.spec.RobotSpec` (its limits), and :class:`rskills.sim.entities.Arm` makes it a composer entity.
 
 Geometry follows the thesis code's BioRob V3 X6 model: link offsets 0.276, 0.307, 0.130, 0.181, 0.126 (with a
 0.018 m lateral offset) and 0.012 m, then a tool frame 0.11 m further out, where the paddle's centre sits.
@@ -28,18 +27,16 @@ hand's ``z`` axis, as on a racket.
 Collision groups: every arm geom (paddle included) has ``contype = 2, conaffinity = 3`` so that the arm collides
 with itself (non-adjacent links) and with the table, net and floor (``contype = 1``); the ball
 (``contype = conaffinity = 0``) touches things only through the explicit ``<pair>`` elements of the world.
-Attached to the world, the arm's names get the prefix ``arm/`` (``arm/j1``) in the composer model; the fast path's
-model uses the names above (:func:`rskills.sim.world.world_xml`).
+Attached to the world, the arm's names get the prefix ``arm/`` (``arm/j1``); the fast path and the composer task
+compile the same world, names included (:func:`rskills.sim.entities.compile_world`).
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
+from dm_control import mjcf
 
-if TYPE_CHECKING:
-    from rskills.sim.robots import RobotSpec
+from rskills.sim.spec import ArmModel, ArmNames, RobotSpec
 
 LINK_OFFSETS = (0.276, 0.307, 0.130, 0.181, 0.126, 0.012)
 """Distances [m] along the chain from the base to joints j2…j6 and then to the flange (thesis code)."""
@@ -118,7 +115,7 @@ def arm_xml(robot: RobotSpec) -> str:
     str
         A complete MJCF document (the arm entity's model).
     """
-    if robot.model != "biorob" or robot.dofs != 6:
+    if robot.model is None or robot.model.name != "biorob" or robot.dofs != 6:
         raise ValueError(f"robot {robot.name}: the BioRob arm needs model 'biorob' and 6 joints, got model "
                          f"{robot.model!r} with {robot.dofs}")
     offsets = list(LINK_OFFSETS)
@@ -161,3 +158,16 @@ def arm_xml(robot: RobotSpec) -> str:
               for a, j, e in zip(ACTUATOR_NAMES, JOINT_NAMES, robot.effort_limit)]
     parts += ["</actuator>", "</mujoco>"]
     return "\n".join(parts)
+
+
+def arm_model(robot: RobotSpec) -> mjcf.RootElement:
+    """:func:`arm_xml` parsed by ``dm_control.mjcf`` (the arm entity's model)."""
+    return mjcf.from_xml_string(arm_xml(robot))
+
+
+MODEL = ArmModel("biorob", ArmNames(JOINT_NAMES, ACTUATOR_NAMES, ("base", *ARM_BODY_NAMES), ARM_GEOM_NAMES), arm_model)
+"""The BioRob's MJCF arm."""
+
+BIOROB = RobotSpec(name="biorob", q_min=Q_MIN, q_max=Q_MAX, qd_max=(VELOCITY_LIMIT,) * 6, effort_limit=EFFORT_LIMIT,
+                   home=HOME, model=MODEL, park=PARK)
+"""The BioRob X6 of the thesis."""

@@ -14,6 +14,7 @@ from collections.abc import Callable
 import numpy as np
 
 from rskills.sim import arm, world
+from rskills.sim.index import arm_element
 from rskills.sim.simulator import Simulator
 
 PADDLE_TEST_POSE = np.array([0.0, 0.6, 0.9, 0.0, 0.0, 0.0])
@@ -67,7 +68,7 @@ def paddle_restitution(sim: Simulator, speed: float, q: np.ndarray = PADDLE_TEST
     for _ in range(int(0.05 / sim.timestep)):
         relative = sim.ball_velocity() - sim.paddle_velocity()
         sim.step(hold_torques(sim, q))
-        now = "paddle" in sim.ball_contacts()
+        now = arm_element("paddle") in sim.ball_contacts()
         if now and not touching and before is None:
             before = float(relative @ normal)
         if touching and not now:

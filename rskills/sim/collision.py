@@ -18,8 +18,10 @@ import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim.control import FAR_AWAY, reference_at
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim.blocks import swing_at
+from rskills.sim.index import WorldIndex
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 
 INTERVAL = 0.005
 """Default sampling interval of the check [s]."""
@@ -66,21 +68,19 @@ class CollisionChecker:
     def __init__(self, model: mujoco.MjModel, margin: float = 0.0, robot: RobotSpec = BIOROB):
         if not np.isfinite(margin) or margin < 0:
             raise ValueError(f"margin must be finite and non-negative, got {margin}")
-        names = robot.names
-        arm_ids = np.array([model.geom(g).id for g in names.geoms])
+        ix = WorldIndex.of(model, robot)
+        arm_ids = ix.arm_geoms
         if margin > 0:
             model = copy.copy(model)
             model.geom_margin[arm_ids] = margin
         self.model = model
         self.margin = float(margin)
         self._data = mujoco.MjData(model)
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in names.joints])
-        ball = int(model.joint("ball").qposadr[0])
-        self._data.qpos[ball:ball + 3] = FAR_AWAY
-        self._data.qpos[ball + 3] = 1.0
+        self._qadr = ix.qadr
+        ix.park_ball(self._data)
         self._arm = np.zeros(model.ngeom, dtype=bool)
         self._arm[arm_ids] = True
-        self._ball = model.geom("ball").id
+        self._ball = ix.ball_geom
 
     def pose(self, q) -> list[tuple[str, str, float]]:
         """Arm contacts ``(geom1, geom2, distance)`` at joint positions ``q`` (6,) [rad]."""
@@ -121,7 +121,7 @@ class CollisionChecker:
         if not interval > 0:
             raise ValueError(f"interval must be positive, got {interval}")
         s = np.unique(np.concatenate([np.arange(0.0, swing.duration, interval), [swing.duration]]))
-        q = reference_at(swing, s)[0]
+        q = swing_at(swing, s)[0]
         out: list[SwingCollision] = []
         for k in range(len(s)):
             hits = self.pose(q[k])

@@ -14,11 +14,8 @@ servos, as :meth:`Simulator.step_pd` sets them up) with the inverse-dynamics tor
 only Python per block is two small array writes and one ``mj_step`` call. Inverse dynamics is computed every
 ``feedforward_stride`` blocks and interpolated linearly in between (it is smooth along a smooth reference).
 
-Refusal. :func:`check_swing` refuses (:class:`SwingRefused`, a ``ValueError`` with ``reason``) a trajectory that
-is not 6-DOF, is not finite, leaves the joint limits by more than ``position_tolerance`` (1e-6 rad: QPMP enforces
-its limits to 1e-7) or exceeds the robot's velocity limits by more than ``velocity_tolerance`` (1e-3 rad/s).
-The limits are the simulator's robot's (``sim.robot``, a :class:`~rskills.sim.robots.RobotSpec`).
-Torques are not refused: they are clipped by MuJoCo (``forcerange``) and the clipping is reported.
+A swing is checked before it runs (:mod:`rskills.sim.swing_check`); its blocks and its reference on them are
+:mod:`rskills.sim.blocks`'.
 """
 
 from __future__ import annotations
@@ -31,8 +28,9 @@ import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim.blocks import block_ends, swing_at, swing_reference
 from rskills.sim.simulator import Simulator, as_slice
+from rskills.sim.swing_check import check_swing
 
 KP = np.array([300.0, 400.0, 150.0, 15.0, 25.0, 10.0])
 """Default position gains [N·m/rad] (natural frequency ≈ 40 rad/s for the arm's inertia at ``HOME``)."""
@@ -42,124 +40,8 @@ SUBSTEPS = 3
 """Physics steps per control block (1/600 s at the 1/1800 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
 FEEDFORWARD_STRIDE = 4
 """Control blocks between two inverse-dynamics evaluations (linear interpolation in between)."""
-POSITION_TOLERANCE = 1e-6
-"""[rad] beyond the joint limits still accepted (QPMP meets its limits to 1e-7)."""
-VELOCITY_TOLERANCE = 1e-3
-"""[rad/s] beyond the velocity limits still accepted."""
 _STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
 """``mj_getState`` signature of the state the controller logs: qpos then qvel."""
-FAR_AWAY = np.array([50.0, 50.0, 50.0])
-"""Where scratch computations put the ball [m] (no contacts, no coupling)."""
-
-
-class SwingRefused(ValueError):
-    """A trajectory the controller will not execute; ``reason`` says why (also the message)."""
-
-    def __init__(self, reason: str):
-        self.reason = reason
-        super().__init__(reason)
-
-
-def check_swing(swing: Trajectory, *, robot: RobotSpec = BIOROB, position_tolerance: float = POSITION_TOLERANCE,
-                velocity_tolerance: float = VELOCITY_TOLERANCE) -> None:
-    """Refuse a swing that is not 6-DOF, not finite, outside the joint limits or over the velocity limit.
-
-    Parameters
-    ----------
-    swing : Trajectory
-        Planned joint trajectory, q (T, 6) [rad], qd (T, 6) [rad/s], qdd (T, 6) [rad/s²], t (T,) [s].
-    robot : RobotSpec
-        Whose joint limits ``q_min``, ``q_max`` and velocity limits ``qd_max`` apply (default the BioRob).
-    position_tolerance : float
-        [rad] beyond the joint limits still accepted.
-    velocity_tolerance : float
-        [rad/s] beyond the velocity limits still accepted.
-
-    Raises
-    ------
-    SwingRefused
-        Naming the first offending sample, joint and value.
-    """
-    t = np.asarray(swing.t, dtype=float)
-    arrays = {"q": np.asarray(swing.q, dtype=float), "qd": np.asarray(swing.qd, dtype=float),
-              "qdd": np.asarray(swing.qdd, dtype=float)}
-    if t.ndim != 1 or t.size < 2:
-        raise SwingRefused(f"swing times must have shape (T,), T >= 2, got {t.shape}")
-    for name, a in arrays.items():
-        if a.shape != (t.size, 6):
-            raise SwingRefused(f"swing {name} must have shape ({t.size}, 6), got {a.shape}")
-    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise SwingRefused("swing times must be finite and strictly increasing")
-    for name, a in arrays.items():
-        bad = ~np.isfinite(a)
-        if bad.any():
-            k, j = np.argwhere(bad)[0]
-            raise SwingRefused(f"swing {name} is not finite at sample {k} (t = {t[k]:.4f} s), joint j{j + 1}")
-    q, qd = arrays["q"], arrays["qd"]
-    q_min, q_max, qd_max = robot.lower, robot.upper, robot.velocity_limit
-    over = (q > q_max + position_tolerance) | (q < q_min - position_tolerance)
-    if over.any():
-        k, j = np.argwhere(over)[0]
-        raise SwingRefused(f"swing leaves the joint limits of robot {robot.name} at sample {k} (t = {t[k]:.4f} s): "
-                           f"j{j + 1} = {q[k, j]:.4f} rad outside [{q_min[j]}, {q_max[j]}]")
-    fast = np.abs(qd) > qd_max + velocity_tolerance
-    if fast.any():
-        k, j = np.argwhere(fast)[0]
-        raise SwingRefused(f"swing exceeds the velocity limit {qd_max[j]} rad/s of robot {robot.name} at sample {k} "
-                           f"(t = {t[k]:.4f} s): j{j + 1} = {qd[k, j]:.4f} rad/s")
-
-
-def block_ends(start: int, stop: int, substeps: int) -> np.ndarray:
-    """Ends (global physics-step indices) of control blocks covering steps ``[start, stop)``.
-
-    Blocks are aligned to multiples of ``substeps`` (so every multiple of :data:`world.STEPS_PER_FRAME` is a block
-    end); the first and last may be shorter.
-    """
-    if stop <= start:
-        return np.empty(0, dtype=int)
-    first = (start // substeps + 1) * substeps
-    return np.unique(np.concatenate([np.arange(first, stop, substeps), [stop]])).astype(int)
-
-
-def reference_at(swing: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Swing reference at times ``t`` [s] from the swing's start: linear interpolation, each (len(t), 6).
-
-    Before the start the swing's first sample is held; after its end, see :func:`follow_through`.
-    """
-    s = np.clip(t, 0.0, swing.duration) + swing.t[0]
-    out = []
-    for values in (swing.q, swing.qd, swing.qdd):
-        out.append(np.stack([np.interp(s, swing.t, values[:, j]) for j in range(6)], axis=1))
-    return out[0], out[1], out[2]
-
-
-def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = BIOROB
-                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Smooth braking after a swing: velocity decays as ``q̇_f exp(−s/τ)``, position clipped to the limits.
-
-    Parameters
-    ----------
-    q_end, qd_end : (6,) arrays
-        The swing's final position [rad] and velocity [rad/s].
-    s : (K,) array
-        Time since the swing's end [s], ≥ 0.
-    tau : float
-        Braking time constant [s]; the arm stops ``q̇_f τ`` further on.
-    robot : RobotSpec
-        Whose joint limits clip the position (default the BioRob).
-
-    Returns
-    -------
-    q, qd, qdd : (K, 6) arrays
-    """
-    decay = np.exp(-s / tau)[:, None]
-    q = q_end + qd_end * tau * (1.0 - decay)
-    qd = qd_end * decay
-    qdd = -qd_end / tau * decay
-    q_min, q_max = robot.lower, robot.upper
-    inside = (q >= q_min) & (q <= q_max)
-    q = np.clip(q, q_min, q_max)
-    return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
 
 
 @dataclass(frozen=True)
@@ -170,14 +52,14 @@ class BlockLog:
     ----------
     step : (K,) int array
         Global physics-step index at the block's end (time = step · timestep since the reset).
-    q, qd : (K, 6) arrays
+    q, qd : (K, dofs) arrays
         Measured joint positions [rad] and velocities [rad/s].
     ball_position, ball_velocity : (K, 3) arrays
         Ball state [m], [m/s].
     paddle_position : (K, 3) array
         Paddle centre [m] as MuJoCo last computed it: the kinematics of the block's last physics step, i.e. one
         step (1/1800 s) behind ``q`` (for the log and the viewer; the referee uses exact kinematics of ``q``).
-    torque : (K, 6) array
+    torque : (K, dofs) array
         Commanded (unclipped) torque [N·m] at the block's first physics step.
     """
 
@@ -202,12 +84,12 @@ class TrackingError:
 
     Attributes
     ----------
-    rms, max : (6,) arrays
+    rms, max : (dofs,) arrays
         RMS and maximum absolute position error per joint [rad].
     clipped_fraction : float
         Fraction of control blocks in which the commanded torque of at least one joint exceeded its effort limit
         (MuJoCo clipped it).
-    clipped_per_joint : (6,) array
+    clipped_per_joint : (dofs,) array
         The same fraction per joint.
     """
 
@@ -226,7 +108,7 @@ class Execution:
     executed : Trajectory
         Measured joints at the ends of the control blocks during the swing, times from the swing's start [s]
         (accelerations by finite differences); None if fewer than two blocks ran.
-    reference : (K, 6) array
+    reference : (K, dofs) array
         The swing's reference position at those times [rad].
     error : TrackingError
         Tracking error and torque clipping.
@@ -247,7 +129,7 @@ class ArmController:
     ----------
     sim : Simulator
         The simulator it drives (its actuators are put in servo mode).
-    kp, kd : (6,) arrays or floats
+    kp, kd : (dofs,) arrays or floats
         PD gains [N·m/rad], [N·m·s/rad].
     substeps : int
         Physics steps per control block; divides :data:`world.STEPS_PER_FRAME`.
@@ -262,22 +144,20 @@ class ArmController:
             raise ValueError(f"substeps must be a positive divisor of {world.STEPS_PER_FRAME}, got {substeps!r}")
         if isinstance(feedforward_stride, bool) or not isinstance(feedforward_stride, int) or feedforward_stride < 1:
             raise ValueError(f"feedforward_stride must be a positive integer, got {feedforward_stride!r}")
-        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (6,)).copy()
-        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (6,)).copy()
+        self.dofs = dofs = sim.robot.dofs
+        self.kp = np.broadcast_to(np.asarray(kp, dtype=float), (dofs,)).copy()
+        self.kd = np.broadcast_to(np.asarray(kd, dtype=float), (dofs,)).copy()
         if not (np.all(np.isfinite(self.kp)) and np.all(np.isfinite(self.kd))) or np.any(self.kp < 0) \
                 or np.any(self.kd < 0):
             raise ValueError(f"kp and kd must be finite and non-negative, got {kp}, {kd}")
         self.sim = sim
         self.substeps = substeps
         self.feedforward_stride = feedforward_stride
-        m, names = sim.model, sim.robot.names
-        self._qadr = np.array([m.joint(j).qposadr[0] for j in names.joints])
-        self._vadr = np.array([m.joint(j).dofadr[0] for j in names.joints])
-        self._act = np.array([m.actuator(a).id for a in names.actuators])
+        m, ix = sim.model, sim.index
+        self._qadr, self._vadr, self._act = ix.qadr, ix.vadr, ix.act
         self._effort = sim.robot.effort
-        ball = m.joint("ball")
-        self._ball_q, self._ball_v = int(ball.qposadr[0]), int(ball.dofadr[0])
-        self._paddle_site = sim.model.site("paddle_centre").id
+        self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
+        self._paddle_site = ix.paddle_site
         self._qsl, self._vsl, self._asl = as_slice(self._qadr), as_slice(self._vadr), as_slice(self._act)
         if not all(isinstance(x, slice) for x in (self._qsl, self._vsl, self._asl)):
             raise ValueError("the arm's joints and actuators must have contiguous addresses (views on the hot path)")
@@ -287,19 +167,18 @@ class ArmController:
         self._id_model = copy.copy(m)
         self._id_model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
         self._scratch = mujoco.MjData(self._id_model)
-        self._scratch.qpos[self._ball_q:self._ball_q + 3] = FAR_AWAY
-        self._scratch.qpos[self._ball_q + 3] = 1.0
+        ix.park_ball(self._scratch)
 
     # ------------------------------------------------------------------------------------- reference
 
     def inverse_dynamics(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """Joint torques [N·m] (K, 6) realising accelerations ``qdd`` at states ``(q, qd)``, each (K, 6).
+        """Joint torques [N·m] (K, dofs) realising accelerations ``qdd`` at states ``(q, qd)``, each (K, dofs).
 
         MuJoCo's ``mj_inverse`` (mass matrix with armature, bias, joint damping, joint limits; no contacts) on a copy
         of the simulator's model taken when the controller was built.
         """
         m, d = self._id_model, self._scratch
-        out = np.empty((len(q), 6))
+        out = np.empty((len(q), self.dofs))
         qpos, qvel, qacc = d.qpos[self._qsl], d.qvel[self._vsl], d.qacc[self._vsl]
         force, inverse = d.qfrc_inverse[self._vsl], mujoco.mj_inverse
         for k in range(len(q)):
@@ -311,28 +190,28 @@ class ArmController:
         return out
 
     def feedforward(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
-        """Inverse dynamics every ``feedforward_stride`` samples (and the last), linearly interpolated, (K, 6)."""
+        """Inverse dynamics every ``feedforward_stride`` samples (and the last), linearly interpolated, (K, dofs)."""
         n = len(q)
         if n == 0:
-            return np.empty((0, 6))
+            return np.empty((0, self.dofs))
         keep = np.unique(np.concatenate([np.arange(0, n, self.feedforward_stride), [n - 1]]))
         tau = self.inverse_dynamics(q[keep], qd[keep], qdd[keep])
         if len(keep) == n:
             return tau
         k = np.arange(n)
-        return np.stack([np.interp(k, keep, tau[:, j]) for j in range(6)], axis=1)
+        return np.stack([np.interp(k, keep, tau[:, j]) for j in range(self.dofs)], axis=1)
 
     # ------------------------------------------------------------------------------------- execution
 
     def run(self, ends: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray, tau_ff: np.ndarray,
             watch=None) -> tuple[BlockLog, bool]:
-        """Run control blocks ending at global steps ``ends`` (K,) with per-block references (K, 6).
+        """Run control blocks ending at global steps ``ends`` (K,) with per-block references (K, dofs).
 
         Parameters
         ----------
         ends : (K,) int array
             Block ends, from :func:`block_ends`; the first block starts at the simulator's current step.
-        q_ref, qd_ref, tau_ff : (K, 6) arrays
+        q_ref, qd_ref, tau_ff : (K, dofs) arrays
             Reference position [rad], velocity [rad/s] and feedforward torque [N·m] held over each block.
         watch : callable, optional
             ``watch(data, step) -> bool`` called after a block when MuJoCo reports contacts (and after the first
@@ -348,12 +227,12 @@ class ArmController:
         sim, m, d = self.sim, self.sim.model, self.sim.data
         k_total = len(ends)
         if k_total == 0:
-            empty = np.empty((0, 6))
+            empty = np.empty((0, self.dofs))
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
                             np.empty((0, 3)), empty), False
-        if np.any(np.abs(q_ref) > sim._ctrl_bound):
+        if np.any(np.abs(q_ref) > sim.ctrl_bound):
             raise SwingRefused("a reference position is outside the actuators' control range")
-        self._servo_mode()  # then write only what changes per block
+        sim.servo(self.kp, self.kd)  # then write only what changes per block
         bias = tau_ff + self.kd * qd_ref  # biasprm[0]: τ = kp (q_ref − q) − kd q̇ + (τ_ff + kd q̇_ref)
         steps = np.diff(np.concatenate([[round(d.time / m.opt.timestep)], ends])).tolist()
         if min(steps) < 1:
@@ -388,37 +267,20 @@ class ArmController:
         torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau_ff[:n]
         return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp.copy(), bvel.copy(), pp[:n], torque), stopped
 
-    def _servo_mode(self) -> None:
-        """Actuators as affine servos with this controller's gains, exactly as :meth:`Simulator.step_pd` sets them
-        (and with its bookkeeping, so that ``step`` / ``step_pd`` afterwards behave as usual)."""
-        sim, m, act = self.sim, self.sim.model, self._act
-        m.actuator_gainprm[act, 0] = self.kp
-        m.actuator_biasprm[act, 1] = -self.kp
-        m.actuator_biasprm[act, 2] = -self.kd
-        m.actuator_biastype[act] = mujoco.mjtBias.mjBIAS_AFFINE
-        sim._servo, sim._servo_gains, sim._gains_key = True, (self.kp.copy(), self.kd.copy()), None
-
     def hold_reference(self, q: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """References holding ``q`` at rest for ``count`` blocks: q (count, 6), zero velocity, gravity torques."""
         q = np.asarray(q, dtype=float)
-        tau = self.inverse_dynamics(q[None], np.zeros((1, 6)), np.zeros((1, 6)))[0]
-        return np.tile(q, (count, 1)), np.zeros((count, 6)), np.tile(tau, (count, 1))
+        tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
+        return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))
 
     def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``.
 
-        After the swing's end the reference is :func:`follow_through` (τ = 0.1 s).
+        After the swing's end the reference is :func:`~rskills.sim.blocks.follow_through` (τ = 0.1 s); the
+        feedforward is :meth:`feedforward` along it (:func:`rskills.sim.blocks.swing_reference`).
         """
-        h = self.sim.timestep
-        starts = np.concatenate([[start_step], ends[:-1]])
-        s = ((starts + ends) / 2 - start_step) * h
-        q, qd, qdd = reference_at(swing, s)
-        after = s > swing.duration
-        if after.any():
-            fq, fqd, fqdd = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration, 0.1,
-                                           self.sim.robot)
-            q[after], qd[after], qdd[after] = fq, fqd, fqdd
+        q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot)
         return q, qd, self.feedforward(q, qd, qdd)
 
     def execute(self, swing: Trajectory, watch=None, **tolerances) -> Execution:
@@ -443,12 +305,12 @@ class ArmController:
         s = (log.step - start_step) * h
         inside = s <= swing.duration + 1e-9
         s, q, qd = s[inside], log.q[inside], log.qd[inside]
-        ref = reference_at(swing, s)[0]
+        ref = swing_at(swing, s)[0]
         err = np.abs(q - ref)
         clipped = np.abs(log.torque[inside]) > self._effort
         n = max(len(s), 1)
-        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if len(s) else np.zeros(6),
-                              err.max(axis=0) if len(s) else np.zeros(6),
+        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if len(s) else np.zeros(self.dofs),
+                              err.max(axis=0) if len(s) else np.zeros(self.dofs),
                               float(np.any(clipped, axis=1).sum() / n), clipped.sum(axis=0) / n)
         if len(s) >= 2:
             qdd = np.gradient(qd, s, axis=0)

@@ -1,22 +1,24 @@
-"""The world as dm_control composer entities: :class:`TableTennisArena`, :class:`Arm`, :class:`Ball`.
+"""The world's one model builder: dm_control composer entities :class:`TableTennisArena`, :class:`Arm`, :class:`Ball`.
 
 :func:`build_world` attaches the arm at the arena's ``arm_mount`` site and the ball as a free entity, and adds the
 ball's contact ``<pair>``s (:func:`rskills.sim.world.ball_pairs` of the arm's geoms) to the arena. The composer task
-(:mod:`rskills.sim.environment`) and the fast path (:func:`rskills.sim.world.world_xml`, via :func:`flat_xml`)
-are both built from it, so they compile the same model. Attached entities' names carry their model's prefix
-(``arm/j1``, ``arm/paddle``, ``ball/ball``; the ball's attachment frame and its free joint are ``ball/``);
-:func:`flat_xml` removes the prefixes for the fast path.
+(:mod:`rskills.sim.environment`) holds it; the fast path (:class:`rskills.sim.Simulator`) compiles it
+(:func:`compile_world`) exactly as composer does, so both run one model with one set of names: attached entities'
+names carry their model's prefix (``arm/j1``, ``arm/paddle``, ``ball/ball``; the ball's free joint is ``ball/``),
+:mod:`rskills.sim.index`.
 """
 
 from __future__ import annotations
 
-import re
+import functools
 from dataclasses import dataclass
 
+import mujoco
 from dm_control import composer, mjcf
 
-from rskills.sim import arm, jaco, world
-from rskills.sim.robots import RobotSpec
+from rskills.sim import index, world
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 
 ARENA_GEOMS = ("table", "net", "floor")
 """The arena's geoms that the ball can touch."""
@@ -37,8 +39,8 @@ class TableTennisArena(composer.Arena):
 
 
 class Arm(composer.Entity):
-    """The robot's arm with its paddle, built from a :class:`RobotSpec` (:func:`rskills.sim.arm.arm_xml` for the
-    BioRob, :func:`rskills.sim.jaco.jaco_model` for the Jaco).
+    """The robot's arm with its paddle, built from a :class:`RobotSpec` by its model's builder
+    (``robot.model.build``: :func:`rskills.sim.arm.arm_model`, :func:`rskills.sim.jaco.jaco_model`).
 
     Attributes
     ----------
@@ -53,10 +55,10 @@ class Arm(composer.Entity):
 
     def _build(self, robot: RobotSpec) -> None:
         self.robot = robot
-        if robot.model == "jaco":
-            self._mjcf_root = jaco.jaco_model(robot)
-        else:
-            self._mjcf_root = mjcf.from_xml_string(arm.arm_xml(robot))
+        self._mjcf_root = robot.model.build(robot)
+        if self._mjcf_root.model != index.ARM:
+            raise ValueError(f"robot {robot.name}: the arm's MJCF model must be named {index.ARM!r}, got "
+                             f"{self._mjcf_root.model!r}")
         names = robot.names
         self.joints = tuple(self._mjcf_root.find("joint", j) for j in names.joints)
         self.actuators = tuple(self._mjcf_root.find("actuator", a) for a in names.actuators)
@@ -73,6 +75,7 @@ class Ball(composer.Entity):
 
     def _build(self) -> None:
         self._mjcf_root = mjcf.from_xml_string(world.ball_xml())
+        self._mjcf_root.model = index.BALL
         self.geom = self._mjcf_root.find("geom", "ball")
 
     @property
@@ -121,14 +124,15 @@ def build_world(robot: RobotSpec) -> World:
     return World(arena, arm_entity, ball)
 
 
-def flat_xml(arena: composer.Arena) -> str:
-    """The arena's composed MJCF with the attached entities' name prefixes removed (names only; same physics).
+@functools.cache
+def _world_source(robot: RobotSpec) -> tuple[str, dict[str, bytes]]:
+    model = build_world(robot).arena.mjcf_model
+    return model.to_xml_string(), model.get_assets()
 
-    Every attribute value that starts with an attached model's prefix (names and references alike: ``name``,
-    ``joint``, ``geom1``, ``class``…) is renamed by :func:`rskills.sim.world.flat_name`; file names are left
-    alone. MuJoCo refuses the result if two elements of a kind end up with the same name.
-    """
-    scopes = tuple(e.mjcf_model.model for e in arena.iter_entities(exclude_self=True))
-    pattern = re.compile(r'(\s(?!file=)[\w]+=")((?:' + "|".join(map(re.escape, scopes)) + r')/[^"]*)"')
-    xml = arena.mjcf_model.to_xml_string()
-    return pattern.sub(lambda m: f'{m.group(1)}{world.flat_name(m.group(2), scopes)}"', xml)
+
+def compile_world(robot: RobotSpec = BIOROB) -> mujoco.MjModel:
+    """A fresh compiled world for ``robot``: :func:`build_world`'s MJCF and assets (the Jaco's meshes), compiled as
+    ``dm_control.mjcf.Physics`` compiles them. The source is cached per spec; each call compiles a new model (the
+    simulator writes its actuators' parameters)."""
+    xml, assets = _world_source(robot)
+    return mujoco.MjModel.from_xml_string(xml, assets)

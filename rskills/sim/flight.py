@@ -53,3 +53,20 @@ def fly_ball(sim: Simulator, position, velocity, duration: float, q=None
         sim.step(hold, steps)
         positions[k], velocities[k] = sim.ball_position(), sim.ball_velocity()
     return np.arange(count) / world.CAMERA_RATE, positions, velocities
+
+
+def first_bounce(velocities: np.ndarray) -> int:
+    """Index of the first sample after the ball's first bounce, where its vertical velocity has turned from down
+    (< 0) to up (> 0); ``len(velocities)`` if it never does. ``velocities`` (K, 3) [m/s]."""
+    vz = np.asarray(velocities)[:, 2]
+    rising = np.flatnonzero((vz[:-1] < 0) & (vz[1:] > 0))
+    return int(rising[0] + 1) if rising.size else len(vz)
+
+
+def in_play(positions: np.ndarray, velocities: np.ndarray) -> tuple[int, int]:
+    """``(end, bounce)`` of a sampled flight: ``end`` the first sample below the table's plane (the ball is out of
+    play: it falls to the floor, which the tracker does not model; K if none), ``bounce`` :func:`first_bounce` of the
+    samples before it. ``positions``, ``velocities`` (K, 3)."""
+    below = np.flatnonzero(np.asarray(positions)[:, 2] < world.TABLE_HEIGHT)
+    end = int(below[0]) if below.size else len(positions)
+    return end, first_bounce(np.asarray(velocities)[:end])

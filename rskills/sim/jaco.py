@@ -7,10 +7,9 @@ BioRob's disc paddle (:data:`rskills.sim.arm.PADDLE_RADIUS`, 1 cm thick) on a ha
 collision bits of the BioRob's arm geoms, and the base turned so that at ``joint_1 = 0`` the arm leans toward
 ``-y`` (the thrower). The world mounts it where it mounts the BioRob (:data:`rskills.sim.world.BASE_POSITION`).
 
-The issue expected the real velocity limits to be far too slow to strike a ball. Measured on the first 50
-throws of the test set with the scripted striker (:mod:`rskills.sim.scripted`), they are not: at the hit the
-Jaco's paddle moves at a median 0.31 m/s (the BioRob's at 1.07 m/s, first 20 throws), but the ball rebounds off
-the tilted paddle anyway.
+The registered Jaco keeps the real velocity and torque limits: they are enough to strike a ball. The scripted
+striker (:mod:`rskills.sim.scripted`) on the first 50 throws of the test set (the paddle moves at a median
+0.31 m/s at the hit, the BioRob's at 1.07 m/s, yet the ball rebounds off the tilted paddle):
 
 ================================================  ====  =========  =======  ===============  ==============
 arm: velocity limits [rad/s], armature [kg·m²]    hits  successes  returns  max error [rad]  clipped blocks
@@ -22,8 +21,7 @@ Jaco as dm_control has it: real, 4 / 2 + friction 49    45         44       0.16
 ================================================  ====  =========  =======  ===============  ==============
 
 (One throw of the 50 is not executed on either arm; on the Jaco its planned swing starts with the paddle in the
-table.) So the velocity and torque limits are the real ones, and what changed is the joints' dynamics, for the
-controller's sake rather than the hit's:
+table.) What differs from dm_control's arm is the joints' dynamics, for the controller's sake:
 
 * rotor inertia (``armature``): dm_control's 4 and 2 kg·m² are ten times the links' own inertia; with the
   datasheet peak torques the computed-torque controller saturates in most control blocks and misses the
@@ -38,16 +36,12 @@ controller's sake rather than the hit's:
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
+from dm_control import mjcf
+from dm_control.entities.manipulators.kinova import jaco_arm
 
 from rskills.sim import arm
-
-if TYPE_CHECKING:
-    from dm_control import mjcf
-
-    from rskills.sim.robots import RobotSpec
+from rskills.sim.spec import ArmModel, ArmNames, RobotSpec
 
 REAL_VELOCITY_LIMIT = (np.deg2rad(36.0),) * 3 + (np.deg2rad(48.0),) * 3
 """The Jaco's firmware velocity limits [rad/s] (dm_control's ``jaco_arm``: 36 °/s and 48 °/s)."""
@@ -102,9 +96,7 @@ def jaco_model(robot: RobotSpec) -> mjcf.RootElement:
     mjcf.RootElement
         The arm entity's model; the paddle's geoms ``handle``, ``paddle`` and site ``paddle_centre`` are on ``b_6``.
     """
-    from dm_control.entities.manipulators.kinova import jaco_arm
-
-    if robot.model != "jaco" or robot.dofs != 6:
+    if robot.model is None or robot.model.name != "jaco" or robot.dofs != 6:
         raise ValueError(f"robot {robot.name}: the Jaco arm needs model 'jaco' and 6 joints, got model "
                          f"{robot.model!r} with {robot.dofs}")
     root = jaco_arm.JacoArm(name="arm").mjcf_model
@@ -131,3 +123,11 @@ def jaco_model(robot: RobotSpec) -> mjcf.RootElement:
         root.actuator.add("motor", name=motor, joint=joint, gear=(1,), ctrllimited=True, ctrlrange=(-effort, effort),
                           forcelimited=True, forcerange=(-effort, effort))
     return root
+
+
+MODEL = ArmModel("jaco", ArmNames(JOINT_NAMES, ACTUATOR_NAMES, BODY_NAMES, GEOM_NAMES), jaco_model)
+"""The Jaco's MJCF arm."""
+
+JACO = RobotSpec(name="jaco", q_min=Q_MIN, q_max=Q_MAX, qd_max=VELOCITY_LIMIT, effort_limit=EFFORT_LIMIT, home=HOME,
+                 model=MODEL, park=PARK)
+"""The Kinova Jaco (dm_control's arm) with the paddle, at its real velocity and torque limits."""

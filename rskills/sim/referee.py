@@ -23,8 +23,9 @@ import numpy as np
 
 from rskills.learning import saturating_cost
 from rskills.sim import world
-from rskills.sim.control import FAR_AWAY
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim.index import WorldIndex
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 
 COST_WIDTH = 0.2
 """``a`` of eq. 8 [m] (thesis code)."""
@@ -138,19 +139,17 @@ class Referee:
     def __init__(self, model: mujoco.MjModel, robot: RobotSpec = BIOROB):
         self.model = model
         self._data = mujoco.MjData(model)
-        names = robot.names
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in names.joints])
-        ball = int(model.joint("ball").qposadr[0])
-        self._ball_q, self._ball_v = ball, int(model.joint("ball").dofadr[0])
-        self._data.qpos[ball:ball + 3] = FAR_AWAY
-        self._data.qpos[ball + 3] = 1.0
-        self._site = model.site("paddle_centre").id
-        self._chain = [model.body(b).id for b in names.bodies]
-        self._ball = model.geom("ball").id
-        self._paddle = model.geom("paddle").id
-        self._surfaces = {model.geom(g).id: g for g in ("table", "net", "floor")}
+        ix = WorldIndex.of(model, robot)
+        self._qadr = ix.qadr
+        self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
+        ix.park_ball(self._data)
+        self._site = ix.paddle_site
+        self._chain = ix.chain.tolist()
+        self._ball = ix.ball_geom
+        self._paddle = ix.paddle_geom
+        self._surfaces = dict(ix.surfaces)
         self._arm = np.zeros(model.ngeom, dtype=bool)
-        self._arm[[model.geom(g).id for g in names.geoms]] = True
+        self._arm[ix.arm_geoms] = True
         self.start(np.inf)
 
     def arm_points(self, qs) -> np.ndarray:

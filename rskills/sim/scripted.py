@@ -24,9 +24,11 @@ from scipy.optimize import least_squares
 
 from rskills.primitives import QPMP, Limits, Trajectory
 from rskills.sim import world
-from rskills.sim.control import FAR_AWAY
-from rskills.sim.flight import fly_ball
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.primitives.demo import swing_demonstration
+from rskills.sim.flight import first_bounce, fly_ball
+from rskills.sim.index import WorldIndex
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 from rskills.sim.simulator import Simulator
 
 TILT = 0.5
@@ -55,7 +57,7 @@ class Kinematics:
     Parameters
     ----------
     model : mujoco.MjModel
-        A flat-named world (``Simulator.model``).
+        A compiled world (``Simulator.model``).
     robot : RobotSpec
         The robot the world was built with (its joint names, limits and home pose); default the BioRob.
     """
@@ -64,12 +66,9 @@ class Kinematics:
         self.model = model
         self.robot = robot
         self.data = mujoco.MjData(model)
-        ball = int(model.joint("ball").qposadr[0])
-        self.data.qpos[ball:ball + 3] = FAR_AWAY
-        self.data.qpos[ball + 3] = 1.0
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in robot.names.joints])
-        self._vadr = np.array([model.joint(j).dofadr[0] for j in robot.names.joints])
-        self._site = model.site("paddle_centre").id
+        ix = WorldIndex.of(model, robot)
+        ix.park_ball(self.data)
+        self._qadr, self._vadr, self._site = ix.qadr, ix.vadr, ix.paddle_site
 
     def paddle(self, q) -> tuple[np.ndarray, np.ndarray]:
         """Paddle centre [m] (3,) and face normal (3,) at joint positions ``q`` (6,) [rad]."""
@@ -156,20 +155,13 @@ class ScriptedSwing:
     aim_error: float
 
 
-def swing_demonstration(dt: float = 0.001, duration: float = SWING_DURATION) -> Trajectory:
-    """The thesis code's artificial 6-DOF swing (``rskills.bench.dmp_bench.swing_demonstration``)."""
-    from rskills.bench.dmp_bench import swing_demonstration as demo
-
-    return demo(dt, duration)
-
-
 START_MARGIN = 0.05
 """The backswing pose is clipped this far [rad] inside the joint limits."""
 
 
 def default_planner() -> QPMP:
     """The striker's planner: QPMP on the thesis demonstration, 60 Gaussians."""
-    return QPMP(swing_demonstration(), n_basis=60)
+    return QPMP(swing_demonstration(duration=SWING_DURATION), n_basis=60)
 
 
 def swing_limits(robot: RobotSpec = BIOROB) -> Limits:
@@ -199,8 +191,7 @@ def scripted_swing(sim: Simulator, throw, *, hit_y: float = HIT_Y, normal=NORMAL
     """
     position, velocity = (np.asarray(x, dtype=float) for x in throw)
     t, x, xd = fly_ball(sim, position, velocity, 1.2)
-    falling = np.flatnonzero(np.diff(xd[:, 2]) > 0)  # the vertical velocity jumps up at the bounce
-    end = int(falling[0]) + 1 if len(falling) else len(t)
+    end = first_bounce(xd)
     k = int(np.argmin(np.abs(x[:end, 1] - hit_y)))
     t_hit = float(t[k])
     if t_hit <= duration:

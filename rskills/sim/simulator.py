@@ -1,9 +1,9 @@
 """The fast path: raw ``mujoco.MjModel`` / ``MjData`` of the world, with a small, checked API.
 
-Same model as the composer environment (:func:`rskills.sim.environment.make_env`): both are built from the composed
-world of :func:`rskills.sim.entities.build_world`; the fast path compiles it with flat names
-(:func:`rskills.sim.world.world_xml`: ``j1`` rather than ``arm/j1``), and :meth:`Simulator.from_physics` wraps a
-composer physics' own model. Names are resolved once, in the constructor.
+Same model as the composer environment (:func:`rskills.sim.environment.make_env`): both compile the composed world of
+:func:`rskills.sim.entities.build_world` (:func:`rskills.sim.entities.compile_world`), names included, and
+:meth:`Simulator.from_physics` wraps a composer physics' own model. Elements are resolved once, in the constructor
+(:class:`rskills.sim.index.WorldIndex`).
 Stepping is ``mujoco.mj_step`` with the controls held for ``n`` steps, exactly what the composer environment does
 for one control step, so equal inputs give equal trajectories (``tests/sim/test_environment.py``).
 """
@@ -11,15 +11,17 @@ for one control step, so equal inputs give equal trajectories (``tests/sim/test_
 from __future__ import annotations
 
 import copy
-import functools
 import math
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from rskills.sim import robots, world
-from rskills.sim.robots import RobotSpec
+from rskills.sim import world
+from rskills.sim.entities import compile_world
+from rskills.sim.index import WorldIndex
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 
 
 @dataclass(frozen=True)
@@ -51,33 +53,13 @@ def _vector(name: str, value, size: int) -> np.ndarray:
     return array
 
 
-def _element(model: mujoco.MjModel, kind: str, name: str):
-    """The ``kind`` element (``"joint"``, ``"geom"``…) named ``name``, or ``scope/name`` in a composer model.
-
-    A composer model prefixes attached entities' names (``arm/j1``; the ball's frame joint is ``ball/``); the
-    element whose name :func:`world.flat_name` maps to ``name`` is taken if there is exactly one.
-    """
-    accessor = getattr(model, kind)
-    try:
-        return accessor(name)
-    except KeyError:
-        pass
-    count = getattr(model, {"joint": "njnt", "geom": "ngeom", "site": "nsite", "actuator": "nu"}[kind])
-    names = [accessor(i).name for i in range(count)]
-    scopes = tuple({n.partition("/")[0] for n in names if "/" in n})
-    matches = [n for n in names if "/" in n and world.flat_name(n, scopes) == name]
-    if len(matches) != 1:
-        raise KeyError(f"the model has no {kind} named {name!r} (nor one unique 'entity/{name}'); found {matches}")
-    return accessor(matches[0])
-
-
-def _vector6(name: str, value) -> np.ndarray:
-    """``value`` as a (6,) float array (itself if it already is one); finiteness is left to the caller."""
-    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (6,):
+def _vector_fast(name: str, value, size: int) -> np.ndarray:
+    """``value`` as a (size,) float array (itself if it already is one); finiteness is left to the caller."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (size,):
         return value
     array = np.asarray(value, dtype=float)
-    if array.shape != (6,):
-        raise ValueError(f"{name} must have shape (6,), got {array.shape}")
+    if array.shape != (size,):
+        raise ValueError(f"{name} must have shape ({size},), got {array.shape}")
     return array
 
 
@@ -100,48 +82,38 @@ class Simulator:
     Parameters
     ----------
     model : mujoco.MjModel, optional
-        A compiled world: the flat-named :func:`world_xml` or a composer physics' model (``arm/j1`` names, see
-        :meth:`from_physics`); by default ``world.compile_world(robot)``.
+        A compiled world of ``robot`` (:func:`~rskills.sim.entities.compile_world`, or a composer physics' model,
+        see :meth:`from_physics`); by default a fresh ``compile_world(robot)``.
     robot : RobotSpec, optional
-        The robot the world was built with (its limits, poses and element names); default :data:`robots.BIOROB`.
-        The other simulator modules take the robot from here (``sim.robot``).
-
-    Notes
-    -----
-    The other simulator modules (controller, referee, collision check) look elements up by their flat names
-    (``j1``, ``ball``, ``paddle``), so give them a simulator on a flat-named model.
+        The robot the world was built with (its limits, poses and element names); default the BioRob.
+        The other simulator modules take the robot (``sim.robot``) and the elements (``sim.index``) from here.
     """
 
     def __init__(self, model: mujoco.MjModel | None = None, robot: RobotSpec | None = None):
-        self.robot = robots.BIOROB if robot is None else robot
+        self.robot = BIOROB if robot is None else robot
         if not isinstance(self.robot, RobotSpec):
             raise TypeError(f"robot must be a RobotSpec, got {type(self.robot).__name__}")
-        if self.robot.dofs != 6:
-            raise ValueError(f"the simulator drives 6-joint arms; robot {self.robot.name} has {self.robot.dofs}")
-        self.model = model if model is not None else world.compile_world(self.robot)
+        self.model = model if model is not None else compile_world(self.robot)
         self.data = mujoco.MjData(self.model)
         m = self.model
-        find = functools.partial(_element, m)
-        names = self.robot.names
-        self._qadr = np.array([find("joint", j).qposadr[0] for j in names.joints])
-        self._vadr = np.array([find("joint", j).dofadr[0] for j in names.joints])
-        ball = find("joint", "ball")
-        self._ball_q = int(ball.qposadr[0])
-        self._ball_v = int(ball.dofadr[0])
-        self._act = np.array([find("actuator", a).id for a in names.actuators])
+        self.index = WorldIndex.of(m, self.robot)
+        """Where the robot's and the ball's elements are in the model."""
+        self.dofs = self.robot.dofs
+        ix = self.index
+        self._qadr, self._vadr, self._act = ix.qadr, ix.vadr, ix.act
+        self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
         self._vsl, self._asl = as_slice(self._vadr), as_slice(self._act)
-        self._paddle_site = find("site", "paddle_centre").id
-        self._paddle_geom = find("geom", "paddle").id
-        self._ball_geom = find("geom", "ball").id
-        self._arm_geoms = frozenset(find("geom", g).id for g in names.geoms)
+        self._paddle_site, self._paddle_geom, self._ball_geom = ix.paddle_site, ix.paddle_geom, ix.ball_geom
+        self._arm_geoms = frozenset(ix.arm_geoms.tolist())
         self._home, self._q_min, self._q_max = np.array(self.robot.home), self.robot.lower, self.robot.upper
         self.ctrl_low = m.actuator_ctrlrange[self._act, 0].copy()
         self.ctrl_high = m.actuator_ctrlrange[self._act, 1].copy()
         self._servo = False  # actuators as torque motors (False) or as PD servos (True, see step_pd)
         self._gains_key = None
-        self._servo_gains = (np.zeros(6), np.zeros(6))
-        self._ctrl_bound = np.minimum(-self.ctrl_low, self.ctrl_high)
-        self._ctrl_bound_min_squared = float(np.min(self._ctrl_bound)) ** 2
+        self._servo_gains = (np.zeros(self.dofs), np.zeros(self.dofs))
+        self.ctrl_bound = np.minimum(-self.ctrl_low, self.ctrl_high)
+        """The largest ``|q_ref|`` [rad] a servo reference may have, per joint (the actuators' control range)."""
+        self._ctrl_bound_min_squared = float(np.min(self.ctrl_bound)) ** 2
 
     @classmethod
     def from_physics(cls, physics, robot: RobotSpec | None = None) -> Simulator:
@@ -169,15 +141,15 @@ class Simulator:
             Ball centre [m]; default :data:`world.BALL_PARK` (resting on the floor, out of the way).
         ball_velocity : (3,) array, optional
             Ball velocity [m/s]; default zero. The ball starts without spin.
-        q : (6,) array, optional
+        q : (dofs,) array, optional
             Joint positions [rad]; default the robot's home pose. Must lie within the robot's joint limits.
-        qd : (6,) array, optional
+        qd : (dofs,) array, optional
             Joint velocities [rad/s]; default zero.
         """
         position = world.BALL_PARK if ball_position is None else _vector("ball_position", ball_position, 3)
         velocity = np.zeros(3) if ball_velocity is None else _vector("ball_velocity", ball_velocity, 3)
-        q = self._home if q is None else _vector("q", q, 6)
-        qd = np.zeros(6) if qd is None else _vector("qd", qd, 6)
+        q = self._home if q is None else _vector("q", q, self.dofs)
+        qd = np.zeros(self.dofs) if qd is None else _vector("qd", qd, self.dofs)
         if np.any(q < self._q_min - 1e-9) or np.any(q > self._q_max + 1e-9):
             raise ValueError(f"q must lie within the joint limits [{self._q_min}, {self._q_max}], got {q}")
         m, d = self.model, self.data
@@ -193,14 +165,14 @@ class Simulator:
         mujoco.mj_forward(m, d)
 
     def step(self, torques, n: int = 1) -> None:
-        """Apply joint torques [N·m] (shape (6,), clipped by MuJoCo to the robot's effort limits) for ``n`` steps.
+        """Apply joint torques [N·m] (shape (dofs,), clipped by MuJoCo to the robot's effort limits) for ``n`` steps.
 
         Raises
         ------
         ValueError
-            If ``torques`` is not a finite (6,) array or ``n`` is not a positive integer.
+            If ``torques`` is not a finite (dofs,) array or ``n`` is not a positive integer.
         """
-        torques = _vector("torques", torques, 6)
+        torques = _vector("torques", torques, self.dofs)
         n = _count(n)
         if self._servo:
             self._torque_mode()
@@ -217,21 +189,22 @@ class Simulator:
 
         Parameters
         ----------
-        q_ref, qd_ref : (6,) arrays
+        q_ref, qd_ref : (dofs,) arrays
             Reference joint positions [rad] and velocities [rad/s].
-        kp, kd : float or (6,) arrays
+        kp, kd : float or (dofs,) arrays
             Gains [N·m/rad], [N·m·s/rad]; non-negative.
-        feedforward : (6,) array, optional
+        feedforward : (dofs,) array, optional
             Added torque [N·m] (e.g. :meth:`gravity_torques`); default zero.
         n : int
             Number of physics steps.
         """
         # The hot path of a trial (one call per control block): cheap checks, views, no copies.
-        q_ref, qd_ref = _vector6("q_ref", q_ref), _vector6("qd_ref", qd_ref)
+        n_dof = self.dofs
+        q_ref, qd_ref = _vector_fast("q_ref", q_ref, n_dof), _vector_fast("qd_ref", qd_ref, n_dof)
         gains = (kp, kd)
         if gains != self._gains_key:  # new gains: check them and write them to the model
-            kp_v = np.broadcast_to(np.asarray(kp, dtype=float), (6,)).copy()
-            kd_v = np.broadcast_to(np.asarray(kd, dtype=float), (6,)).copy()
+            kp_v = np.broadcast_to(np.asarray(kp, dtype=float), (n_dof,)).copy()
+            kd_v = np.broadcast_to(np.asarray(kd, dtype=float), (n_dof,)).copy()
             if not (np.all(np.isfinite(kp_v)) and np.all(np.isfinite(kd_v))) or np.any(kp_v < 0) or np.any(kd_v < 0):
                 raise ValueError(f"kp and kd must be finite and non-negative, got kp={kp}, kd={kd}")
             self._servo_gains = (kp_v, kd_v)
@@ -240,16 +213,16 @@ class Simulator:
         kp_v, kd_v = self._servo_gains
         bias = kd_v * qd_ref
         if feedforward is not None:
-            bias += _vector6("feedforward", feedforward)
+            bias += _vector_fast("feedforward", feedforward, n_dof)
         # |q_ref| <= its bound for every joint, tested first by one dot (‖q_ref‖ ≤ the smallest bound suffices, and
         # fails for NaN and ±inf too), then joint by joint
-        if not q_ref @ q_ref <= self._ctrl_bound_min_squared and not (np.abs(q_ref) <= self._ctrl_bound).all():
-            _vector("q_ref", q_ref, 6)
-            raise ValueError(f"q_ref is out of the actuators' control range ±{self._ctrl_bound}, got {q_ref}")
+        if not q_ref @ q_ref <= self._ctrl_bound_min_squared and not (np.abs(q_ref) <= self.ctrl_bound).all():
+            _vector("q_ref", q_ref, n_dof)
+            raise ValueError(f"q_ref is out of the actuators' control range ±{self.ctrl_bound}, got {q_ref}")
         if not math.isfinite(bias @ bias):  # a non-finite qd_ref or feedforward (one dot is cheaper): name it
-            _vector("qd_ref", qd_ref, 6)
+            _vector("qd_ref", qd_ref, n_dof)
             if feedforward is not None:
-                _vector("feedforward", feedforward, 6)
+                _vector("feedforward", feedforward, n_dof)
         n = _count(n)
         m, asl = self.model, self._asl
         if not self._servo:
@@ -261,6 +234,18 @@ class Simulator:
         m.actuator_biasprm[asl, 0] = bias
         self.data.ctrl[asl] = q_ref
         mujoco.mj_step(m, self.data, n)
+
+    def servo(self, kp: np.ndarray, kd: np.ndarray) -> None:
+        """Make the actuators PD servos with gains ``kp``, ``kd`` (dofs,) [N·m/rad], [N·m·s/rad], as :meth:`step_pd`
+        does; a caller that then writes ``biasprm[:, 0]`` (feedforward + ``kd q̇_ref``) and ``ctrl`` (``q_ref``) per
+        block and calls ``mj_step`` runs the same control (:class:`rskills.sim.control.ArmController`).
+        :meth:`step` turns them back into torque motors; :meth:`step_pd` with other gains rewrites them."""
+        m, act = self.model, self._act
+        m.actuator_gainprm[act, 0] = kp
+        m.actuator_biasprm[act, 1] = -kp
+        m.actuator_biasprm[act, 2] = -kd
+        m.actuator_biastype[act] = mujoco.mjtBias.mjBIAS_AFFINE
+        self._servo, self._servo_gains, self._gains_key = True, (np.array(kp, float), np.array(kd, float)), None
 
     def _torque_mode(self) -> None:
         """Turn the actuators back into plain torque motors (gain 1, no bias)."""
@@ -285,11 +270,11 @@ class Simulator:
         return self.data.qvel[self._ball_v + 3:self._ball_v + 6].copy()
 
     def joint_positions(self) -> np.ndarray:
-        """Joint positions q [rad], (6,)."""
+        """Joint positions q [rad], (dofs,)."""
         return self.data.qpos[self._qadr].copy()
 
     def joint_velocities(self) -> np.ndarray:
-        """Joint velocities q̇ [rad/s], (6,)."""
+        """Joint velocities q̇ [rad/s], (dofs,)."""
         return self.data.qvel[self._vadr].copy()
 
     def paddle_pose(self) -> tuple[np.ndarray, np.ndarray]:
@@ -304,7 +289,7 @@ class Simulator:
         return velocity[3:].copy()
 
     def gravity_torques(self) -> np.ndarray:
-        """Bias torques [N·m] (gravity, Coriolis, centrifugal) on j1…j6 at the current state, (6,)."""
+        """Bias torques [N·m] (gravity, Coriolis, centrifugal) on the arm joints at the current state, (dofs,)."""
         return self.data.qfrc_bias[self._vsl].copy()
 
     def contacts(self) -> list[Contact]:
@@ -323,7 +308,8 @@ class Simulator:
 
     def arm_collisions(self) -> list[Contact]:
         """Contacts of the arm with itself, the table, the net or the floor (not with the ball)."""
-        return [c for c in self.contacts() if "ball" not in (c.geom1, c.geom2)
+        ball = self.model.geom(self._ball_geom).name
+        return [c for c in self.contacts() if ball not in (c.geom1, c.geom2)
                 and (self.model.geom(c.geom1).id in self._arm_geoms or self.model.geom(c.geom2).id in self._arm_geoms)]
 
     def warnings(self) -> dict[str, int]:

@@ -5,11 +5,11 @@ Timeline (simulated time from the launch, in physics steps of 1/1800 s):
 1. reset: the ball at its launch state, the arm at the swing's first sample;
 2. wait until ``t_start``, holding the swing's first pose (PD + gravity torques, blocks of ``idle_substeps``);
 3. execute the swing (:class:`~rskills.sim.control.ArmController`); ``t_hit = t_start + swing.duration``;
-4. brake (:func:`~rskills.sim.control.follow_through`, 0.5 s) and hold, until the ball's next bounce after
+4. brake (:func:`~rskills.sim.blocks.follow_through`, 0.5 s) and hold, until the ball's next bounce after
    ``t_hit`` or ``time_limit``;
 5. referee (:class:`~rskills.sim.referee.Referee`).
 
-Before 2, the swing is checked (:func:`~rskills.sim.control.check_swing`) and sampled for collisions
+Before 2, the swing is checked (:func:`~rskills.sim.swing_check.check_swing`) and sampled for collisions
 (:class:`~rskills.sim.collision.CollisionChecker`); a refused or colliding swing is not executed and the outcome
 says why (``executed=False``, ``infeasible``), as the thesis discards such trials.
 
@@ -30,9 +30,11 @@ import numpy as np
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
 from rskills.sim.collision import INTERVAL, CollisionChecker
-from rskills.sim.control import ArmController, BlockLog, SwingRefused, block_ends, check_swing
+from rskills.sim.blocks import block_ends
+from rskills.sim.control import ArmController, BlockLog
 from rskills.sim.referee import Referee, TrialOutcome, not_executed
 from rskills.sim.simulator import Simulator
+from rskills.sim.swing_check import SwingRefused, check_swing
 
 TIME_LIMIT = 3.0
 """Default end of a trial [s] since the launch, if the ball has not bounced after ``t_hit`` by then."""

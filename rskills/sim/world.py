@@ -25,9 +25,6 @@ air with density 1.293 kg/m³ and viscosity 1.81e-5 Pa·s acting on the ball thr
 
 from __future__ import annotations
 
-import functools
-
-import mujoco
 import numpy as np
 
 from rskills.perception.ball_model import (  # one ball, one air
@@ -37,8 +34,7 @@ from rskills.perception.ball_model import (  # one ball, one air
     DRAG_COEFFICIENT,
     GRAVITY,
 )
-from rskills.sim import arm, contacts
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim import contacts
 
 TIMESTEP = 1.0 / 1800.0
 """Physics timestep [s]; 15 steps make one 1/120 s camera frame, 3 one 1/600 s composer control step. A contact's
@@ -86,6 +82,8 @@ FLUIDCOEF = (DRAG_COEFFICIENT / 2, 0.25, 0.015, 1.0, 1.051)
 Kutta lift, Magnus lift (reference-values §2; Magnus ≈ 1.47 with the added-mass term)."""
 BALL_PARK = np.array([3.0, 3.0, BALL_RADIUS])
 """Where an unused ball rests [m]: on the floor, far from everything."""
+FAR_AWAY = np.array([50.0, 50.0, 50.0])
+"""Where scratch computations (kinematics, collision checks, inverse dynamics) put the ball [m]: no contacts."""
 
 
 
@@ -99,8 +97,6 @@ def ball_pairs(arm_geoms: tuple[str, ...]) -> dict[str, tuple[str, contacts.Pair
             **{f"ball_{g}": (g, contacts.ARM) for g in arm_geoms if g != "paddle"}}
 
 
-BALL_PAIRS = ball_pairs(arm.ARM_GEOM_NAMES)
-"""The BioRob's ball ``<pair>``s (:func:`ball_pairs`)."""
 
 
 def _f(value: float) -> str:
@@ -109,17 +105,6 @@ def _f(value: float) -> str:
 
 def _v(values) -> str:
     return " ".join(_f(v) for v in values)
-
-
-def flat_name(name: str, scopes: tuple[str, ...]) -> str:
-    """``name`` without an attached entity's prefix: ``"arm/j1"`` → ``"j1"``, a frame ``"ball/"`` → ``"ball"``.
-
-    Names outside ``scopes`` (the attached models' names) are returned unchanged.
-    """
-    scope, slash, rest = name.partition("/")
-    if slash and scope in scopes:
-        return rest or scope
-    return name
 
 
 def pair_attributes(p: contacts.PairParameters) -> dict[str, object]:
@@ -173,39 +158,3 @@ def ball_xml() -> str:
 </worldbody>
 </mujoco>
 """
-
-
-@functools.cache
-def world_xml(robot: RobotSpec = BIOROB) -> str:
-    """The complete MJCF of the world with ``robot``'s arm, flat-named for the fast path (same string every call).
-
-    It is the composed world of :func:`rskills.sim.entities.build_world` (arena, arm entity, ball entity, ball
-    pairs) with the entities' name prefixes removed (``arm/j1`` → ``j1``, the ball's frame and free joint
-    ``ball/`` → ``ball``), so it compiles to the composer environment's model up to names.
-
-    Named elements: joints ``j1``…``j6`` and the free joint ``ball``; actuators ``a1``…``a6``; geoms ``ball``,
-    ``table``, ``net``, ``floor``, ``paddle``, ``handle``, ``link1``…``link6``; site ``paddle_centre``; bodies
-    ``ball``, ``arm`` (the arm's mount frame), ``base``, ``link1``…``link6``; ball pairs as in
-    :data:`BALL_PAIRS`.
-
-    Parameters
-    ----------
-    robot : RobotSpec
-        A simulated robot (default :data:`rskills.sim.robots.BIOROB`).
-    """
-    from rskills.sim import entities  # composes with dm_control's mjcf, which imports this module
-
-    return entities.flat_xml(entities.build_world(robot).arena)
-
-
-@functools.cache
-def world_assets(robot: RobotSpec = BIOROB) -> dict[str, bytes]:
-    """The files :func:`world_xml` refers to (the Jaco's meshes), by the names it uses; empty for the BioRob."""
-    from rskills.sim import entities
-
-    return entities.build_world(robot).arena.mjcf_model.get_assets()
-
-
-def compile_world(robot: RobotSpec = BIOROB) -> mujoco.MjModel:
-    """The fast path's compiled world: :func:`world_xml` with its :func:`world_assets`."""
-    return mujoco.MjModel.from_xml_string(world_xml(robot), world_assets(robot))

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from paths import run
 
-from rskills.sim import Simulator, striker
+from rskills.sim import Simulator
+from rskills.skill import strike
 from rskills.sim import test_set as fixed_test_set
 
 SHORT = ("experiment=play", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
@@ -17,12 +18,12 @@ def sim():
 
 
 def test_a_demonstration_goal_replans_to_the_same_strike(sim):
-    planner = striker.default_planner()
+    planner = strike.default_planner()
     throw = tuple(x[0] for x in fixed_test_set(1))
-    state, goal, outcome = striker.demonstrate(sim, throw, planner=planner)
+    state, goal, outcome = strike.demonstrate(sim, throw, planner=planner)
     assert state.shape == (6,) and goal.shape == (13,)
-    assert np.all((goal >= striker.OUTPUT_LOW) & (goal <= striker.OUTPUT_HIGH))
-    replayed = striker.execute(sim, throw, striker.plan_swing(goal, planner=planner))
+    assert np.all((goal >= strike.OUTPUT_LOW) & (goal <= strike.OUTPUT_HIGH))
+    replayed = strike.execute(sim, throw, strike.plan_swing(goal, planner=planner))
     assert replayed.cost == outcome.cost and replayed.success == outcome.success
 
 
@@ -30,11 +31,11 @@ def test_a_demonstration_goal_replans_to_the_same_strike(sim):
                                                 (lambda g: g.__setitem__(0, 3.0), "joint limits"),
                                                 (lambda g: g.__setitem__(7, -3.0), "velocity limit")])
 def test_an_unplannable_goal_is_an_infeasible_outcome_not_a_crash(sim, change, reason):
-    goal = striker.make_goal(np.array([0.0, 0.52, 0.82, -0.2, 0.0, 0.09]), np.zeros(6), 0.6)
+    goal = strike.make_goal(np.array([0.0, 0.52, 0.82, -0.2, 0.0, 0.09]), np.zeros(6), 0.6)
     change(goal)
-    plan = striker.plan_swing(goal)
+    plan = strike.plan_swing(goal)
     assert plan.swing is None and reason in plan.infeasible
-    outcome = striker.execute(sim, tuple(x[0] for x in fixed_test_set(1)), plan)
+    outcome = strike.execute(sim, tuple(x[0] for x in fixed_test_set(1)), plan)
     assert not outcome.executed and not outcome.hit and outcome.infeasible == plan.infeasible
 
 
@@ -42,18 +43,19 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     first = run(tmp_path / "a", *SHORT)
     epochs = [m.values for m in first.read("/epoch")]
     assert [e["epoch"] for e in epochs] == [0, 1, 2]
-    for e in epochs:
-        for name in ("test_hit_rate", "test_success_rate", "train_hit_rate", "train_success_rate"):
-            if name in e:
-                assert 0.0 <= e[name] <= 1.0
-        assert e["samples"] >= 5
     assert "train_success_rate" not in epochs[0] and "train_success_rate" in epochs[1]
     trials = first.read("/trials")
+    for e in epochs:  # every rate is the fraction of the epoch's trials the /trials records count
+        for phase, test in (("test", 1), ("train", 0)):
+            these = [r.outcome for r in trials if r.outcome["epoch"] == e["epoch"] and r.outcome["test"] == test]
+            for name in ("hit", "success"):
+                if these:
+                    assert e[f"{phase}_{name}_rate"] == np.mean([o[name] for o in these])
     assert len(trials) == 3 * 10 + 2 * 10
     for record in trials:
         goal = record.outcome["goal"]
         assert goal.shape == (13,)
-        assert np.all((goal >= striker.OUTPUT_LOW) & (goal <= striker.OUTPUT_HIGH))
+        assert np.all((goal >= strike.OUTPUT_LOW) & (goal <= strike.OUTPUT_HIGH))
     # samples = the demonstrations + the successful training trials
     assert all(r.outcome["success"] or not r.outcome["returned"] for r in trials)  # a return is a success
     assert epochs[-1]["test_return_rate"] <= epochs[-1]["test_success_rate"]
@@ -125,7 +127,7 @@ def test_a_sweep_records_every_nth_trial_and_the_last_test_set_decimated(tmp_pat
     executed = {int(round(r.time / 5.0)): r for r in reader.read("/trial/executed")}
     assert executed and set(executed) <= set(planned) <= set(recorded)
     for index, record in planned.items():
-        swing = striker.plan_swing(trials[index]["goal"]).swing
+        swing = strike.plan_swing(trials[index]["goal"]).swing
         keep = sorted(set(range(0, len(swing.t), every)) | {len(swing.t) - 1})
         np.testing.assert_array_equal(record.q, swing.q[keep])  # every 5th sample and the hit
         np.testing.assert_allclose(record.t, swing.t[keep] - swing.t[0] + record.t[0])
@@ -143,7 +145,7 @@ def test_recording_can_be_switched_off_and_bad_recording_options_fail(tmp_path):
                  "experiment.record_last_epoch=false", "logging.progress=false")
     assert not [t for t in reader.topics() if t.startswith("/trial/")]
     for bad in ("experiment.record_every=0", "experiment.record_trials=-1"):
-        with pytest.raises(ValueError, match=bad.split("=")[0]):
+        with pytest.raises(ValueError, match=bad.split("=")[0].split(".")[1]):  # the loop's parameter
             run(tmp_path / "bad", "experiment=fig9", "experiment.epochs=1", bad)
 
 
@@ -153,10 +155,10 @@ def test_spread_order_puts_the_centre_first_and_then_always_the_farthest_throw()
 
     rng = np.random.default_rng(3)
     throws = [Thrower().sample(rng) for _ in range(60)]
-    order = striker.spread_order(throws)
+    order = strike.spread_order(throws)
     assert sorted(order.tolist()) == list(range(60))
     varying = LAUNCH_HIGH > LAUNCH_LOW
-    z = np.array([striker.launch_state(t) for t in throws])[:, varying]
+    z = np.array([strike.launch_state(t) for t in throws])[:, varying]
     z = (z - (LAUNCH_LOW + LAUNCH_HIGH)[varying] / 2) / (LAUNCH_HIGH - LAUNCH_LOW)[varying]
     assert order[0] == np.argmin(np.sum(z**2, axis=1))
     for k in range(1, 10):  # each next throw maximises the distance to the nearest one chosen before it

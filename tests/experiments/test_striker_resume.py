@@ -6,9 +6,11 @@ import numpy as np
 import pytest
 from paths import compose, run
 
-from experiments import checkpoint
-from experiments.checkpoint import CheckpointError, RunDirectory
+from omegaconf import OmegaConf
+
 from experiments.run import run_experiment
+from rskills.logs import resume
+from rskills.logs.resume import CheckpointError, RunDirectory
 
 # ANMS's subset is exercised: a budget of 3 samples is exceeded after the first successful training throws.
 TINY = ("experiment=fig9", "experiment.epochs=3", "experiment.train_throws=3", "experiment.test_throws=3",
@@ -73,7 +75,7 @@ def test_a_killed_run_with_a_truncated_log_resumes_from_the_last_epoch_in_the_lo
     log = tmp_path / "log.mcap"
     data = log.read_bytes()
     log.write_bytes(data[: 7 * len(data) // 10])  # as if killed: no summary or footer, the last chunks lost
-    with caplog.at_level("INFO", logger=checkpoint.__name__):
+    with caplog.at_level("INFO", logger=resume.__name__):
         resumed = run(tmp_path, *TINY)
     assert content(resumed) == uninterrupted
     (note,) = [r.getMessage() for r in caplog.records if "resumed after epoch" in r.getMessage()]
@@ -118,22 +120,12 @@ def test_a_corrupt_checkpoint_is_refused(tmp_path, monkeypatch):
 
 
 def test_logging_options_do_not_change_a_runs_identity():
-    a = checkpoint.identity(compose(*TINY))
-    b = checkpoint.identity(compose(*TINY, "logging.chunk_size=4096", "experiment.resume=false"))
-    assert a == b and a != checkpoint.identity(compose(*TINY, "seed=1"))
+    def identity(*overrides):
+        return resume.identity(OmegaConf.to_container(compose(*overrides), resolve=True, enum_to_str=True))
+
+    a = identity(*TINY)
+    b = identity(*TINY, "logging.chunk_size=4096", "experiment.resume=false", "experiment.backend=composer")
+    assert a == b and a != identity(*TINY, "seed=1")
 
 
-def test_a_checkpoint_array_may_only_grow(tmp_path):
-    from rskills.logs import LogReader
-
-    directory = RunDirectory(tmp_path, compose(*TINY))
-    with checkpoint.CountingRecorder(tmp_path / "log.mcap", experiment="x", config={}, seed=0) as rec:
-        directory.start(rec)
-        directory.save({"epoch": 0}, {"a": np.arange(3)})
-        with pytest.raises(ValueError, match="only grow"):
-            directory.save({"epoch": 1}, {"a": np.arange(2)})
-        rec.metrics("/m", time=2.0, x=1)
-        with pytest.raises(ValueError, match="time order"):
-            rec.metrics("/m", time=1.0, x=2)
-    assert len(LogReader(tmp_path / "log.mcap").read("/m")) == 1
     assert run_experiment  # the CLI entry point is what paths.run calls

@@ -35,12 +35,14 @@ def test_the_gate_is_what_rejects_outliers(tmp_path):
 
 
 def test_a_recorded_stream_replays_through_the_same_tracker(tmp_path):
-    from experiments.tracking import ROBOT_TO_WORLD, track_log
-
-    reader = run(tmp_path, "experiment=fig11")
     from omegaconf import OmegaConf
 
-    result = track_log(reader, OmegaConf.create(reader.config()["tracker"]))
+    from experiments.tracking import tracker_settings
+    from rskills.skill.state import ROBOT_TO_WORLD
+    from rskills.skill.tracking import track_measurements
+
+    reader = run(tmp_path, "experiment=fig11")
+    result = track_measurements(*reader.measurements(), tracker_settings(OmegaConf.create(reader.config()["tracker"])))
     frames = reader.read("/tracking/frames")[0].arrays
     np.testing.assert_array_equal(result.rejected, frames["rejected"].astype(bool))
     logged = [e for e in reader.read("/ball/estimate")]

@@ -5,7 +5,8 @@ import numpy as np
 
 from rskills.sim import HOME, Q_MAX, Q_MIN
 from rskills.sim import test_set as throws
-from rskills.sim.control import FAR_AWAY, ArmController
+from rskills.sim.control import ArmController
+from rskills.sim.world import FAR_AWAY
 
 
 def test_inverse_dynamics_equals_mj_inverse_on_the_simulators_own_model(sim):
@@ -16,7 +17,7 @@ def test_inverse_dynamics_equals_mj_inverse_on_the_simulators_own_model(sim):
     qd, qdd = rng.uniform(-2, 2, (20, 6)), rng.uniform(-30, 30, (20, 6))
     m = sim.model
     d = mujoco.MjData(m)
-    ball = m.joint("ball")
+    ball = m.joint("ball/")
     d.qpos[ball.qposadr[0]:ball.qposadr[0] + 4] = (*FAR_AWAY, 1.0)
     expected = np.empty((20, 6))
     for k in range(20):

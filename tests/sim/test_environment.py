@@ -10,7 +10,7 @@ from rskills.sim import HOME, Q_MAX, Q_MIN, Simulator, make_env
 from rskills.sim.entities import Arm, Ball, TableTennisArena
 from rskills.sim.environment import CONTROL_TIMESTEP, TableTennisTask
 from rskills.sim.robots import BIOROB, ONE_DOF
-from rskills.sim.world import TIMESTEP, flat_name
+from rskills.sim.world import TIMESTEP
 
 KP, KD = 100.0, 2.0
 
@@ -56,7 +56,7 @@ def test_the_task_holds_the_arena_the_arm_and_the_ball(env):
 
 
 def _numeric_fields(model):
-    """Every array of a compiled model except the name tables (the names differ by the ``arm/`` prefixes)."""
+    """Every array of a compiled model except the name tables (compared apart)."""
     fields = {}
     for key in dir(model):
         if key.startswith("_") or key.startswith("name_") or key == "names_map":
@@ -73,11 +73,10 @@ def test_composer_and_fast_path_compile_the_same_model(env):
     assert len(a) > 400 and a.keys() == b.keys()
     different = [k for k in a if a[k].shape != b[k].shape or not np.array_equal(a[k], b[k], equal_nan=True)]
     assert different == []
-    scopes = ("arm", "ball")
     for kind, count in (("body", "nbody"), ("joint", "njnt"), ("geom", "ngeom"), ("site", "nsite"),
                         ("actuator", "nu"), ("pair", "npair")):
         names = [getattr(composer, kind)(i).name for i in range(getattr(composer, count))]
-        assert [flat_name(n, scopes) for n in names] == [getattr(fast, kind)(i).name for i in range(len(names))]
+        assert names == [getattr(fast, kind)(i).name for i in range(len(names))]  # one model, one set of names
 
 
 def test_composer_and_fast_path_give_identical_trajectories(env):

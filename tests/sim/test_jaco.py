@@ -10,7 +10,7 @@ from rskills.sim.collision import CollisionChecker
 from rskills.sim.robots import JACO, get_robot
 from rskills.sim.scripted import scripted_swing
 from rskills.sim.trial import run_trial
-from rskills.sim.world import BASE_POSITION, flat_name
+from rskills.sim.world import BASE_POSITION
 
 
 @pytest.fixture(scope="module")
@@ -37,13 +37,13 @@ def test_the_limits_are_the_real_arms():
 def test_the_fast_path_builds_the_jaco_with_the_paddle_at_the_mount(jaco_sim):
     m = jaco_sim.model
     assert m.nmesh >= 5 and m.nu == 6  # dm_control's meshes; torque motors only
-    np.testing.assert_array_equal(m.geom("paddle").size[:2], [PADDLE_RADIUS, PADDLE_THICKNESS / 2])
+    np.testing.assert_array_equal(m.geom("arm/paddle").size[:2], [PADDLE_RADIUS, PADDLE_THICKNESS / 2])
     np.testing.assert_array_equal(m.actuator_ctrlrange[:, 1], JACO.effort_limit)
     np.testing.assert_array_equal(m.actuator_gainprm[:, 0], np.ones(6))
-    joints = [m.joint(j).id for j in jaco.JOINT_NAMES]
+    joints = [m.joint(f"arm/{j}").id for j in jaco.JOINT_NAMES]
     np.testing.assert_array_equal(m.jnt_range[joints], np.column_stack([JACO.q_min, JACO.q_max]))
     jaco_sim.reset()
-    np.testing.assert_allclose(jaco_sim.data.xpos[m.body("b_base").id], BASE_POSITION)
+    np.testing.assert_allclose(jaco_sim.data.xpos[m.body("arm/b_base").id], BASE_POSITION)
     centre, normal = jaco_sim.paddle_pose()
     assert centre[1] < -0.4 and centre[2] > BASE_POSITION[2] + 0.1 and normal[1] < -0.5  # in front, facing -y
     assert jaco_sim.arm_collisions() == []
@@ -65,7 +65,7 @@ def test_the_composer_env_constructs_steps_and_compiles_the_fast_paths_model(jac
     assert a.keys() == b.keys()
     assert [k for k in a if a[k].shape != b[k].shape or not np.array_equal(a[k], b[k], equal_nan=True)] == []
     names = [composer.joint(i).name for i in range(composer.njnt)]
-    assert [flat_name(n, ("arm", "ball")) for n in names] == [fast.joint(i).name for i in range(fast.njnt)]
+    assert names == [fast.joint(i).name for i in range(fast.njnt)]
 
 
 def test_a_scripted_swing_of_the_jaco_returns_a_known_ball(jaco_sim):
@@ -84,11 +84,11 @@ def test_the_collision_check_sees_the_jacos_links_and_paddle(jaco_sim):
     assert checker.pose(JACO.home) == []
     low = np.array(JACO.home)
     low[1] = 4.2  # the upper arm leans down: the paddle touches the table first (measured, 1.7 cm deep)...
-    assert [c[:2] for c in checker.pose(low)] == [("paddle", "table")]
+    assert [c[:2] for c in checker.pose(low)] == [("arm/paddle", "table")]
     low[1] = 4.6  # ... then the handle and the wrist's meshes
-    assert {("handle", "table"), ("link_5", "table")} <= {tuple(sorted(c[:2])) for c in checker.pose(low)}
-    ids = {jaco_sim.model.geom(g).id for g in jaco.GEOM_NAMES}
-    assert jaco_sim._arm_geoms == ids and jaco_sim.model.geom("base").contype == 0
+    assert {("arm/handle", "table"), ("arm/link_5", "table")} <= {tuple(sorted(c[:2])) for c in checker.pose(low)}
+    ids = {jaco_sim.model.geom(f"arm/{g}").id for g in jaco.GEOM_NAMES}
+    assert set(jaco_sim.index.arm_geoms.tolist()) == ids and jaco_sim.model.geom("arm/base").contype == 0
 
 
 def test_the_jaco_model_refuses_another_robot():

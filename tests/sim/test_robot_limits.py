@@ -4,9 +4,11 @@ import numpy as np
 import pytest
 
 from rskills.primitives import Trajectory
-from rskills.sim import HOME, Simulator, fly_ball, striker
+from rskills.sim import HOME, Simulator, fly_ball
+from rskills.skill import strike as striker
 from rskills.sim import test_set as throws
-from rskills.sim.control import ArmController, SwingRefused, check_swing
+from rskills.sim.control import ArmController
+from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.robots import BIOROB
 from rskills.sim.scripted import Kinematics, backswing_start, scripted_swing, strike_velocity, swing_limits
 from rskills.sim.trial import run_trial

@@ -54,9 +54,9 @@ def test_other_bad_specs():
         RobotSpec(**{**base, "home": [1.5]})
     with pytest.raises(ValueError, match="effort_limit must be positive"):
         RobotSpec(**{**base, "effort_limit": [0.0]})
-    with pytest.raises(ValueError, match="unknown MJCF model 'ur5'"):
+    with pytest.raises(ValueError, match="model must be an ArmModel"):
         RobotSpec(**base, model="ur5")
     with pytest.raises(ValueError, match="needs effort limits"):
-        RobotSpec(**{**base, "effort_limit": None}, model="biorob")
+        RobotSpec(**{**base, "effort_limit": None}, model=arm.MODEL)
     with pytest.raises(ValueError, match="name"):
         RobotSpec(**{**base, "name": ""})

@@ -4,20 +4,20 @@ import mujoco
 import numpy as np
 import pytest
 
-from rskills.sim import EFFORT_LIMIT, HOME, JOINT_NAMES, Q_MAX, Simulator, world_xml
+from rskills.sim import EFFORT_LIMIT, HOME, JOINT_NAMES, Q_MAX, Simulator, compile_world
 from rskills.sim import test_set as throws
 
 
 def test_model_names_and_options(sim):
     m = sim.model
-    assert [m.joint(j).name for j in JOINT_NAMES] == list(JOINT_NAMES)
-    assert m.actuator("a6").ctrlrange[1] == 10.0 and m.actuator("a1").forcerange[1] == 50.0
+    assert [m.joint(f"arm/{j}").qposadr[0] for j in JOINT_NAMES] == list(sim.index.qadr)
+    assert m.actuator("arm/a6").ctrlrange[1] == 10.0 and m.actuator("arm/a1").forcerange[1] == 50.0
     assert m.opt.noslip_iterations == 0
     assert 1 / 120 / m.opt.timestep == pytest.approx(round(1 / 120 / m.opt.timestep), abs=1e-9)
-    ball = m.body("ball")
+    ball = m.body("ball/")
     assert ball.mass[0] == pytest.approx(0.0027)
     np.testing.assert_allclose(ball.inertia, 2 / 3 * 0.0027 * 0.02**2)
-    assert m.geom("paddle").size[0] == pytest.approx(0.08)
+    assert m.geom("arm/paddle").size[0] == pytest.approx(0.08)
 
 
 @pytest.mark.parametrize("bad", [np.full(6, np.nan), np.zeros(5), np.zeros((6, 1)), [0, 0, 0, 0, 0, np.inf]])
@@ -116,7 +116,7 @@ def test_self_collision_is_detected(sim):
     # shoulder and elbow folded back, wrist folded: the paddle comes down onto the base link
     sim.reset(q=np.array([1.46, -1.31, -1.88, 0.06, -1.53, 1.25]))
     hits = {frozenset((c.geom1, c.geom2)) for c in sim.arm_collisions()}
-    assert frozenset(("link1", "paddle")) in hits, hits
+    assert frozenset(("arm/link1", "arm/paddle")) in hits, hits
 
 
 def test_same_inputs_same_trajectory():
@@ -133,5 +133,5 @@ def test_same_inputs_same_trajectory():
 
 
 def test_wraps_a_given_model():
-    model = mujoco.MjModel.from_xml_string(world_xml())
+    model = compile_world()
     assert Simulator(model).model is model

@@ -8,7 +8,8 @@ import pytest
 from rskills.primitives import Trajectory
 from rskills.sim import HOME, Q_MAX, Q_MIN, VELOCITY_LIMIT, Simulator
 from rskills.sim import test_set as throws
-from rskills.sim.control import ArmController, SwingRefused, check_swing
+from rskills.sim.control import ArmController
+from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.referee import BOUNCE_CODES, NOT_EXECUTED_COST, TrialOutcome
 from rskills.sim.scripted import Kinematics, scripted_swing
 from rskills.sim.trial import run_trial
@@ -114,7 +115,7 @@ def test_collision_checker_finds_self_collision_like_mj_forward(sim):
 
     folded = np.array([1.46, -1.31, -1.88, 0.06, -1.53, 1.25])  # paddle on link1 (test_simulator.py)
     checker = CollisionChecker(sim.model)
-    assert ("link1", "paddle") in {tuple(sorted(h[:2])) for h in checker.pose(folded)}
+    assert ("arm/link1", "arm/paddle") in {tuple(sorted(h[:2])) for h in checker.pose(folded)}
     sim.reset(q=folded)
     assert {frozenset((c.geom1, c.geom2)) for c in sim.arm_collisions()} == \
         {frozenset(h[:2]) for h in checker.pose(folded)}

@@ -14,9 +14,11 @@ bytes), so its log on disk can end epochs before its last checkpoint. A resume c
 whose records are all in the old log (read with the truncation-tolerant :class:`~rskills.logs.LogReader`), after
 copying exactly those records into the fresh log.
 
-The config identity is the resolved config without ``logging`` (rerun, progress bar and chunk size change no
-result) and without ``experiment.resume``; a checkpoint or marker of another identity is refused
-(:class:`CheckpointError`) rather than mixed into this run.
+The config identity is the run's resolved config (a plain mapping) without the keys that change no result
+(by default :data:`IGNORED`: ``logging`` — rerun, progress bar and chunk size — and ``experiment.resume``); a
+checkpoint or marker of another identity is refused (:class:`CheckpointError`) rather than mixed into this run.
+The loop that checkpoints calls :meth:`RunDirectory.save` at the end of every epoch and reads
+:attr:`RunDirectory.resumed` (:class:`rskills.skill.LearningLoop`).
 """
 
 from __future__ import annotations
@@ -33,17 +35,18 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from omegaconf import DictConfig, OmegaConf
-
-from rskills.logs import LogError, LogReader, Record, Recorder
+from rskills.logs.errors import LogError
+from rskills.logs.messages import Record
 from rskills.logs.provenance import git_state
+from rskills.logs.reader import LogReader
+from rskills.logs.recorder import Recorder
 
 log = logging.getLogger(__name__)
 
 FORMAT = 1
 """Version of the checkpoint file's layout."""
-IGNORED = ("logging", "experiment.resume")
-"""Config keys that do not enter a run's identity."""
+IGNORED = ("logging", "experiment.resume", "experiment.backend")
+"""Config keys that do not enter a run's identity (the backends give the same records)."""
 
 
 class CheckpointError(RuntimeError):
@@ -72,17 +75,17 @@ class CountingRecorder(Recorder):
         self.counts[record.topic] += 1
 
 
-def identity(cfg: DictConfig) -> dict[str, Any]:
-    """The resolved config that defines a run's results (:data:`IGNORED` keys removed), as plain JSON values."""
-    config = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
-    for dotted in IGNORED:
+def identity(config: Mapping[str, Any], ignored: tuple[str, ...] = IGNORED) -> dict[str, Any]:
+    """The resolved ``config`` that defines a run's results (``ignored`` dotted keys removed), as plain JSON values."""
+    config = json.loads(json.dumps(config, sort_keys=True, default=str))
+    for dotted in ignored:
         *parents, leaf = dotted.split(".")
         node = config
         for key in parents:
             node = node.get(key, {}) if isinstance(node, dict) else {}
         if isinstance(node, dict):
             node.pop(leaf, None)
-    return json.loads(json.dumps(config, sort_keys=True, default=str))
+    return config
 
 
 def differences(old: Any, new: Any, prefix: str = "") -> list[str]:
@@ -138,13 +141,15 @@ class RunDirectory:
     ----------
     out_dir : Path
         The run directory (holding ``log.mcap``).
-    cfg : DictConfig
-        The run's config (its :func:`identity` is compared with what the directory holds).
+    config : mapping
+        The run's resolved config (its :func:`identity` is compared with what the directory holds).
+    ignored : tuple of str
+        Dotted keys of ``config`` that change no result.
     """
 
-    def __init__(self, out_dir: Path, cfg: DictConfig) -> None:
+    def __init__(self, out_dir: Path, config: Mapping[str, Any], ignored: tuple[str, ...] = IGNORED) -> None:
         self.dir = Path(out_dir)
-        self.identity = identity(cfg)
+        self.identity = identity(config, ignored)
         self.log = self.dir / "log.mcap"
         self.previous = self.dir / "log.previous.mcap"
         self.checkpoint = self.dir / "checkpoint.npz"

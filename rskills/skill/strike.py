@@ -1,4 +1,8 @@
-"""The learned striker's plumbing: a CrKR output γ = (q_hit, q̇_hit, t_hit) (13,) → a QPMP swing; demonstrations.
+"""The striker's step: a goal γ = (q_hit, q̇_hit, t_hit) (13,) → a QPMP swing → a trial in the simulator → the
+referee's outcome; and the scripted striker's demonstrations.
+
+* :class:`Striker` — plan → execute → referee for one throw, on its own simulator; the swing may not start before
+  the decision it was planned on.
 
 * :data:`OUTPUT_LOW`, :data:`OUTPUT_HIGH` — bounds of the 13-D output (reference-values.md §1, adapted: the
   joint velocities to the robot's velocity limits and ``t_hit`` to what a swing of
@@ -6,7 +10,7 @@
 * :func:`plan_swing` — the swing for a goal: from the scripted striker's backswing pose at rest
   (``q_hit − BACKSWING · q̇_hit``) to the goal, QPMP within the joint and velocity limits, started at
   ``t_hit − duration``; an infeasible plan is a :class:`StrikePlan` with a reason, not an exception.
-* :func:`execute` — plan and run one trial (an infeasible plan gives a not-executed outcome).
+* :func:`execute` — run one planned trial (an infeasible plan gives a not-executed outcome).
 * :func:`demonstrations` — (state, goal, cost) of the scripted striker's hits, the CrKR's initial samples;
   :func:`spread_order` — which throws to demonstrate so that a few demonstrations cover the launch box.
 """
@@ -19,7 +23,8 @@ import numpy as np
 
 from rskills.primitives import QPMP, QPMPInfeasibleError, Trajectory
 from rskills.sim.referee import TrialOutcome, not_executed
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 from rskills.sim.scripted import (
     SWING_DURATION,
     Kinematics,
@@ -31,6 +36,7 @@ from rskills.sim.scripted import (
 )
 from rskills.sim.simulator import Simulator
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+from rskills.sim.trial import run_trial
 
 OUTPUT_DIM = 13
 """6 joint positions [rad], 6 joint velocities [rad/s] at the hit, and ``t_hit`` [s] since the launch."""
@@ -151,8 +157,6 @@ def execute(sim: Simulator, throw, plan: StrikePlan, recorder=None, **options) -
     An infeasible plan is not executed: its outcome has ``executed=False`` and ``infeasible`` = the plan's reason
     (recorded under ``<topic>/outcome`` like a refused swing when ``recorder`` is given).
     """
-    from rskills.sim.trial import run_trial
-
     if plan.swing is None:
         t_hit = plan.t_hit if np.isfinite(plan.t_hit) else 0.0
         outcome = not_executed(t_hit, plan.infeasible or "no swing")
@@ -210,8 +214,6 @@ def demonstrate(sim: Simulator, throw, *, duration: float = SWING_DURATION, kine
 
     ``duration``, ``kinematics``, ``planner`` as in :func:`rskills.sim.scripted.scripted_swing`.
     """
-    from rskills.sim.trial import run_trial
-
     scripted = scripted_swing(sim, throw, duration=duration, qpmp=planner, kinematics=kinematics)
     outcome = run_trial(sim, throw, scripted.swing, scripted.t_start)
     return launch_state(throw), make_goal(scripted.q_goal, scripted.qd_goal, scripted.t_hit), outcome
@@ -235,3 +237,47 @@ def demonstrations(sim: Simulator, throws, *, duration: float = SWING_DURATION, 
     rows = [demonstrate(sim, throw, duration=duration, kinematics=kinematics, planner=planner) for throw in throws]
     return (np.array([r[0] for r in rows]).reshape(-1, 6), np.array([r[1] for r in rows]).reshape(-1, OUTPUT_DIM),
             np.array([r[2].cost for r in rows], dtype=float))
+
+
+class Striker:
+    """Plan → execute → referee on one simulator (module docstring).
+
+    Parameters
+    ----------
+    robot : RobotSpec
+        The simulated robot (six joints: the 13-D goal).
+    duration : float
+        Swing duration [s].
+    planner : QPMP, optional
+        Default :func:`default_planner` (it caches its plans: one per striker).
+    sim : Simulator, optional
+        Default a new ``Simulator(robot=robot)`` (the fast path); a composer environment's works the same.
+    """
+
+    def __init__(self, robot: RobotSpec = BIOROB, duration: float = SWING_DURATION, planner: QPMP | None = None,
+                 sim: Simulator | None = None) -> None:
+        self.robot, self.duration = robot, float(duration)
+        self.sim = sim if sim is not None else Simulator(robot=robot)
+        self.kinematics = Kinematics(self.sim.model, robot)
+        self.planner = planner if planner is not None else default_planner()
+
+    def plan(self, goal, decision_time: float = 0.0) -> StrikePlan:
+        """The swing for ``goal`` (13,) (:func:`plan_swing`), infeasible if it would start before ``decision_time``
+        [s since the launch] or the goal is unknown (NaN: no state to decide on)."""
+        goal = np.asarray(goal, dtype=float)
+        if np.all(np.isnan(goal)):
+            return StrikePlan(goal, None, np.nan, np.nan, f"no ball estimate at the decision ({decision_time:.4f} s)")
+        plan = plan_swing(goal, duration=self.duration, planner=self.planner, robot=self.robot)
+        if plan.swing is not None and plan.t_start < decision_time:
+            plan = StrikePlan(plan.goal, None, plan.t_start, plan.t_hit, f"the swing would start at "
+                              f"{plan.t_start:.4f} s, before the decision at {decision_time:.4f} s")
+        return plan
+
+    def play(self, throw, plan: StrikePlan, recorder=None, **options) -> TrialOutcome:
+        """Execute ``plan`` against ``throw`` and referee it (:func:`execute`; ``options`` as there)."""
+        return execute(self.sim, throw, plan, recorder, **options)
+
+    def demonstrate(self, throw) -> tuple[np.ndarray, np.ndarray, TrialOutcome]:
+        """The scripted striker's strike of ``throw`` (:func:`demonstrate`). Raises ValueError if it cannot reach
+        the ball in time."""
+        return demonstrate(self.sim, throw, duration=self.duration, kinematics=self.kinematics, planner=self.planner)

@@ -1,0 +1,83 @@
+"""The control blocks of a trial and the arm's reference on them: block ends, the swing sampled at the blocks'
+midpoints, and the follow-through after the swing.
+
+A trial's physics steps are grouped into control blocks (:class:`rskills.sim.control.ArmController` holds a
+reference over each). The swing's reference is :func:`rskills.primitives.reference_at` with the time clipped to
+the swing (before its start its first sample, after its end its last: the follow-through takes over there).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rskills.primitives.trajectory import Trajectory
+from rskills.primitives.tracking import reference_at
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
+
+FOLLOW_THROUGH_TAU = 0.1
+"""Time constant [s] of the braking after a swing (:func:`follow_through`)."""
+
+
+def block_ends(start: int, stop: int, substeps: int) -> np.ndarray:
+    """Ends (global physics-step indices) of control blocks covering steps ``[start, stop)``.
+
+    Blocks are aligned to multiples of ``substeps`` (so every multiple of :data:`world.STEPS_PER_FRAME` is a block
+    end); the first and last may be shorter.
+    """
+    if stop <= start:
+        return np.empty(0, dtype=int)
+    first = (start // substeps + 1) * substeps
+    return np.unique(np.concatenate([np.arange(first, stop, substeps), [stop]])).astype(int)
+
+
+def swing_at(swing: Trajectory, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The swing's reference at times ``s`` [s] from its start, clipped to ``[0, swing.duration]``: q, q̇, q̈ each
+    (len(s), dofs). Linear interpolation (:func:`rskills.primitives.reference_at`, never past the end)."""
+    t = np.clip(s, 0.0, swing.duration) + swing.t[0]
+    return reference_at(swing, np.minimum(t, swing.t[-1]))  # within the samples: nothing extrapolated
+
+
+def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = BIOROB
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Smooth braking after a swing: velocity decays as ``q̇_f exp(−s/τ)``, position clipped to the limits.
+
+    Parameters
+    ----------
+    q_end, qd_end : (6,) arrays
+        The swing's final position [rad] and velocity [rad/s].
+    s : (K,) array
+        Time since the swing's end [s], ≥ 0.
+    tau : float
+        Braking time constant [s]; the arm stops ``q̇_f τ`` further on.
+    robot : RobotSpec
+        Whose joint limits clip the position (default the BioRob).
+
+    Returns
+    -------
+    q, qd, qdd : (K, 6) arrays
+    """
+    decay = np.exp(-s / tau)[:, None]
+    q = q_end + qd_end * tau * (1.0 - decay)
+    qd = qd_end * decay
+    qdd = -qd_end / tau * decay
+    q_min, q_max = robot.lower, robot.upper
+    inside = (q >= q_min) & (q <= q_max)
+    q = np.clip(q, q_min, q_max)
+    return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
+
+
+def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timestep: float, robot: RobotSpec
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The reference at the midpoints of the blocks ending at ``ends`` (K,), the swing starting at ``start_step``:
+    the swing (:func:`swing_at`), then after its end :func:`follow_through` (τ = :data:`FOLLOW_THROUGH_TAU`);
+    q, q̇, q̈ each (K, dofs)."""
+    starts = np.concatenate([[start_step], ends[:-1]])
+    s = ((starts + ends) / 2 - start_step) * timestep
+    q, qd, qdd = swing_at(swing, s)
+    after = s > swing.duration
+    if after.any():
+        fq, fqd, fqdd = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration, FOLLOW_THROUGH_TAU,
+                                       robot)
+        q[after], qd[after], qdd[after] = fq, fqd, fqdd
+    return q, qd, qdd

@@ -1,0 +1,90 @@
+"""The striker's policy: CrKR from the ball's state (6,) to the 13-D hitting goal, within the output bounds.
+
+:class:`Policy` wraps a learner (:class:`rskills.learning.CrKR` or :class:`rskills.learning.SparseCrKR`):
+:meth:`Policy.explore` draws γ from CrKR (truncated to the bounds), :meth:`Policy.act` plays the mean clipped to
+the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Policy.learn` adds a sample.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rskills.learning import SEARD, CrKR, SparseCrKR
+from rskills.learning.kernels import thesis_table_tennis_kernels
+from rskills.learning.sparsification import SCHEMES
+from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+
+KERNELS = ("thesis", "launch")
+"""The kernel choices (:func:`kernels`)."""
+SPARSIFICATIONS = ("none", *SCHEMES)
+"""``"none"`` or one of :data:`rskills.learning.sparsification.SCHEMES`."""
+
+
+def kernels(kind: str):
+    """The CrKR kernels: "thesis" (the thesis code's 13 SE-ARD) or "launch" (one shared SE-ARD on the launch box).
+
+    Raises
+    ------
+    ValueError
+        For another ``kind``.
+    """
+    if kind == "thesis":
+        return thesis_table_tennis_kernels()
+    if kind == "launch":
+        ranges = LAUNCH_HIGH - LAUNCH_LOW
+        return SEARD(1.0, np.where(ranges > 0, ranges, 1.0))
+    raise ValueError(f"kernel must be one of {list(KERNELS)}, got {kind!r}")
+
+
+class Policy:
+    """CrKR within output bounds (module docstring).
+
+    Parameters
+    ----------
+    learner : CrKR or SparseCrKR
+        Unfitted or fitted; its own ``bounds`` truncate its samples.
+    bounds : (G, 2) array
+        Lower and upper bound of every output.
+    """
+
+    def __init__(self, learner, bounds: np.ndarray) -> None:
+        self.learner = learner
+        self.bounds = np.asarray(bounds, dtype=float)
+
+    @classmethod
+    def crkr(cls, bounds: np.ndarray, *, kernel: str = "thesis", lam: float = 0.01, variance: str = "thesis",
+             sparsification: str = "anms", budget: int = 500) -> Policy:
+        """CrKR (Algorithm 1) on ``bounds`` with :func:`kernels` ``kernel``, sparsified (Algorithm 2) unless
+        ``sparsification`` is "none"."""
+        crkr = CrKR(kernels(kernel), lam=lam, variance=variance, bounds=bounds)
+        learner = crkr if sparsification == "none" else SparseCrKR(crkr, budget, sparsification)
+        return cls(learner, bounds)
+
+    def fit(self, states, goals, costs) -> Policy:
+        """Fit the learner to ``states`` (n, d), ``goals`` (n, G), ``costs`` (n,). Returns self."""
+        self.learner.fit(np.array(states), np.array(goals), np.array(costs))
+        return self
+
+    def learn(self, state, goal, cost: float) -> None:
+        """Add one sample."""
+        self.learner.add(state, goal, cost)
+
+    def act(self, state) -> np.ndarray:
+        """The mean goal for ``state``, clipped to the bounds, (G,)."""
+        return np.clip(self.learner.predict(state), self.bounds[:, 0], self.bounds[:, 1])
+
+    def explore(self, state, rng: np.random.Generator) -> np.ndarray:
+        """A goal drawn from CrKR's predictive distribution at ``state`` (truncated to the bounds), (G,)."""
+        return self.learner.sample(state, rng)
+
+    @property
+    def samples(self) -> int:
+        """Samples collected (all of them, also those a sparse learner does not regress on)."""
+        learner = self.learner
+        return learner.n_collected if hasattr(learner, "n_collected") else learner.n_samples
+
+    @property
+    def regressed_on(self) -> int:
+        """Samples the learner regresses on."""
+        subset = getattr(self.learner, "subset", None)
+        return self.learner.n_samples if subset is None else len(subset)

@@ -94,7 +94,7 @@ play: | $(DEV)
 
 replay: | $(DEV)
 	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=out.rrd]" >&2; exit 2; }
-	$(PY) -m rskills.logs.replay $(RUN) $(if $(SAVE),--save $(SAVE))
+	$(PY) -m experiments.replay $(RUN) $(if $(SAVE),--save $(SAVE))
 
 bench: $(BENCH)
 	$(PY) -m rskills.bench

@@ -26,6 +26,7 @@ from rskills.logs import Recorder
 from rskills.logs.resume import CountingRecorder, RunDirectory
 from rskills.sim import robots
 from rskills.sim.spec import RobotSpec
+from rskills.sim.world import scene_boxes
 from rskills.skill.demonstrations import SELECTIONS
 from rskills.skill.policy import KERNELS
 from rskills.skill.state import GATES
@@ -120,7 +121,7 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     recorder = Recorder if run_dir is None else CountingRecorder
     with recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
                   rerun=cfg.logging.rerun.value, chunk_size=cfg.logging.chunk_size,
-                  compression=cfg.logging.compression) as rec:
+                  compression=cfg.logging.compression, scene=scene_boxes()) as rec:
         if run_dir is None:
             RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
         else:

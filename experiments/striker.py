@@ -18,6 +18,7 @@ from experiments.tracking import tracker_settings
 from rskills.logs.resume import RunDirectory
 from rskills.perception import MotionCapture
 from rskills.skill import LaunchState, LearningLoop, Policy, Striker, TrackedState, output_bounds
+from rskills.skill.composer import composer_striker
 from rskills.skill.state import CAMERA_RATE, GATES, MIN_FRAMES, ROBOT_TO_WORLD, tracker_factory
 
 SOURCES = ("launch", "ekf")
@@ -54,12 +55,8 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
     exp, learner = cfg.experiment, cfg.learner
     source = state_source(cfg, rng.bit_generator.seed_seq)
     robot = schema.robot_spec(cfg.robot)  # the spec experiments.run.check_config accepted
-    if exp.backend == "composer":
-        from rskills.skill.composer import composer_striker  # dm_control's environment only when asked for
-
-        striker = composer_striker(robot, exp.swing_duration)
-    else:
-        striker = Striker(robot, exp.swing_duration)
+    backend = composer_striker if exp.backend == "composer" else Striker
+    striker = backend(robot, exp.swing_duration)
     bounds = output_bounds(exp.swing_duration, exp.t_hit_max, source.decision_time, robot)
     policy = Policy.crkr(bounds, kernel=exp.kernel, lam=learner.lam, variance=learner.variance,
                          sparsification=learner.sparsification, budget=learner.budget)

@@ -78,6 +78,8 @@ class Recorder:
         spawn), or to ``rrd_path`` ("file").
     rrd_path : str or Path, optional
         Rerun file for ``rerun="file"``; default ``path`` with suffix ``.rrd``.
+    scene : dict, optional
+        Static boxes the Rerun view draws (:class:`~rskills.logs.rerun_view.RerunView`).
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
     compression : {"lz4", "zstd", "none"}
@@ -88,7 +90,7 @@ class Recorder:
 
     def __init__(self, path: str | Path, *, experiment: str, config: Mapping[str, Any], seed: int,
                  rerun: Literal["off", "live", "file"] = "off", rrd_path: str | Path | None = None,
-                 chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4") -> None:
+                 chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4", scene: dict | None = None) -> None:
         if rerun not in ("off", "live", "file"):
             raise ValueError(f"Recorder: rerun must be 'off', 'live' or 'file', got {rerun!r}")
         if compression not in COMPRESSIONS:
@@ -110,10 +112,11 @@ class Recorder:
         self._view = self._rr = None
         self.rrd_path: Path | None = None
         if rerun != "off":
-            self._start_rerun(rerun, experiment, int(seed), rrd_path)
+            self._start_rerun(rerun, experiment, int(seed), rrd_path, scene)
 
     # ----------------------------------------------------------------- rerun
-    def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None) -> None:
+    def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
+                     scene: dict | None) -> None:
         import rerun as rr
 
         from .rerun_view import RerunView
@@ -132,7 +135,7 @@ class Recorder:
             warnings.warn(f"Recorder: could not spawn a Rerun viewer ({e}); continuing without Rerun",
                           RuntimeWarning, stacklevel=3)
             return
-        self._rr, self._view = rec, RerunView(rec)
+        self._rr, self._view = rec, RerunView(rec, scene)
 
     # ----------------------------------------------------------------- core
     def _channel(self, topic: str, rtype: str) -> int:

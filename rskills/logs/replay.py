@@ -34,7 +34,7 @@ def resolve_log(run: str | Path) -> Path:
     return run
 
 
-def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
+def replay(mcap_path: str | Path, save: Path | None = None, scene: dict | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
 
     Parameters
@@ -43,6 +43,9 @@ def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
         Run directory or ``.mcap`` file.
     save : Path, optional
         Write a ``.rrd`` file here instead of spawning a viewer.
+    scene : dict, optional
+        Static boxes of the scene (:class:`~rskills.logs.rerun_view.RerunView`); ``python -m experiments.replay``
+        gives the table's and the net's.
 
     Returns
     -------
@@ -57,7 +60,7 @@ def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
         rec.save(save)
     else:
         rec.spawn()
-    view = RerunView(rec)
+    view = RerunView(rec, scene)
     records = [r for topic in log.topics() for r in log.read(topic)]
     for record in sorted(records, key=lambda r: r.time):
         view.log(record)
@@ -67,13 +70,13 @@ def replay(mcap_path: str | Path, save: Path | None = None) -> Path | None:
     return save
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point."""
+def main(argv: list[str] | None = None, scene: dict | None = None) -> int:
+    """Command-line entry point (``scene``: see :func:`replay`)."""
     parser = argparse.ArgumentParser(prog="python -m rskills.logs.replay", description=__doc__.splitlines()[0])
     parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
     parser.add_argument("--save", type=Path, default=None, help="write this .rrd file instead of a viewer")
     args = parser.parse_args(argv)
-    out = replay(args.run, args.save)
+    out = replay(args.run, args.save, scene)
     if out is not None:
         print(f"wrote {out}")
     return 0

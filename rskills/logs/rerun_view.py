@@ -50,21 +50,6 @@ TRACK_RADIUS = 0.01  # m, points of a 3D track (e.g. the paddle centre)
 ARM_DOFS = 6  # an executed trajectory with this many joints is the table-tennis arm's
 
 
-def scene_boxes() -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Centres and half-sizes [m] of the table top and the net, from ``rskills.sim.world`` (imported here:
-    only a table-tennis log needs it)."""
-    from rskills.sim import world
-
-    top = world.TABLE_HEIGHT
-    return {
-        "table": (np.array([world.TABLE_CENTRE_X, world.TABLE_CENTRE_Y, top - world.TABLE_THICKNESS / 2]),
-                  np.array([world.TABLE_WIDTH / 2, world.TABLE_LENGTH / 2, world.TABLE_THICKNESS / 2])),
-        "net": (np.array([world.TABLE_CENTRE_X, world.NET_Y, top + world.NET_HEIGHT / 2]),
-                np.array([world.TABLE_WIDTH / 2 + world.NET_OVERHANG, world.NET_THICKNESS / 2,
-                          world.NET_HEIGHT / 2])),
-    }
-
-
 def child(path: str, *names: str) -> str:
     """``path/name/...`` with each new name escaped as one entity-path component."""
     return "/".join([path, *(rr.escape_entity_path_part(str(n)) for n in names)]).lstrip("/")
@@ -104,10 +89,14 @@ class RerunView:
     ----------
     recording : rr.RecordingStream
         Where to log.
+    scene : dict of str → (centre (3,), half-size (3,)), optional
+        Static boxes [m] drawn with a table-tennis log (the table and the net: ``rskills.sim.world.scene_boxes()``,
+        given by the caller, as the logs do not depend on the simulator); none by default.
     """
 
-    def __init__(self, recording: rr.RecordingStream) -> None:
+    def __init__(self, recording: rr.RecordingStream, scene: dict | None = None) -> None:
         self.recording = recording
+        self.scene = dict(scene or {})
         self.trajectory_bases: list[str] = []
         self.types: set[str] = set()
         self.arm_executed = False  # an executed 6-DOF trajectory was seen
@@ -165,7 +154,7 @@ class RerunView:
         if self.scene_logged or not (self.arm_executed and self.types & {"ball_truth", "track"}):
             return
         self.scene_logged = True
-        for name, (centre, half) in scene_boxes().items():
+        for name, (centre, half) in self.scene.items():
             self.recording.log(child("world", "scene", name), rr.Boxes3D(
                 centers=[centre], half_sizes=[half], colors=[COLORS[name]], fill_mode="solid"), static=True)
 

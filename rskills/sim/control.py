@@ -246,12 +246,12 @@ class ArmController:
         spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
         get(m, d, states[0], spec)
         stopped = had_contacts = False
-        step, contacts = mujoco.mj_step, watch is not None
+        advance, contacts = sim.advance, watch is not None
         k = 0
         for k in range(k_total):
             bias_col[:] = bias[k]
             ctrl[:] = q_ref[k]
-            step(m, d, steps[k])
+            advance(steps[k])
             get(m, d, states[k + 1], spec)
             pp[k] = paddle_p
             if contacts and (d.ncon or had_contacts):  # also once after contacts end

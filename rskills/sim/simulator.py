@@ -177,7 +177,7 @@ class Simulator:
         if self._servo:
             self._torque_mode()
         self.data.ctrl[self._act] = torques
-        mujoco.mj_step(self.model, self.data, nstep=n)
+        self.advance(n)
 
     def step_pd(self, q_ref, qd_ref, kp, kd, feedforward=None, n: int = 1) -> None:
         """PD control evaluated by MuJoCo at every one of ``n`` steps (no Python in the loop).
@@ -233,7 +233,12 @@ class Simulator:
             self._servo = True
         m.actuator_biasprm[asl, 0] = bias
         self.data.ctrl[asl] = q_ref
-        mujoco.mj_step(m, self.data, n)
+        self.advance(n)
+
+    def advance(self, n: int) -> None:
+        """``n`` physics steps with the controls as they are (``mujoco.mj_step``); every stepping goes through here
+        (:class:`rskills.skill.composer.EnvironmentSimulator` steps a dm_env environment instead)."""
+        mujoco.mj_step(self.model, self.data, n)
 
     def servo(self, kp: np.ndarray, kd: np.ndarray) -> None:
         """Make the actuators PD servos with gains ``kp``, ``kd`` (dofs,) [N·m/rad], [N·m·s/rad], as :meth:`step_pd`

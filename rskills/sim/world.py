@@ -34,6 +34,7 @@ from rskills.perception.ball_model import (  # one ball, one air
     DRAG_COEFFICIENT,
     GRAVITY,
 )
+from rskills.perception.transform import RigidTransform
 from rskills.sim import contacts
 
 TIMESTEP = 1.0 / 1800.0
@@ -74,6 +75,8 @@ BASE_HEIGHT = 0.762
 """``z`` [m] of the robot base frame: on the table top, on a 2 mm plate (thesis code)."""
 BASE_POSITION = np.array([0.0, 0.0, BASE_HEIGHT])
 """Robot base frame in the world [m]."""
+ROBOT_TO_WORLD = RigidTransform.from_rotvec([0.0, 0.0, 0.0], BASE_POSITION)
+"""The robot frame (the motion capture's and the ball tracker's) in the world: the arm's base, unrotated."""
 
 BALL_INERTIA = 2.0 / 3.0 * BALL_MASS * BALL_RADIUS**2
 """Hollow thin shell, (2/3) m r² [kg·m²]."""
@@ -105,6 +108,19 @@ def _f(value: float) -> str:
 
 def _v(values) -> str:
     return " ".join(_f(v) for v in values)
+
+
+def scene_boxes() -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Centres and half-sizes [m] of the table top and the net, for viewers (``rskills.logs.rerun_view.RerunView``'s
+    ``scene``)."""
+    top = TABLE_HEIGHT
+    return {
+        "table": (np.array([TABLE_CENTRE_X, TABLE_CENTRE_Y, top - TABLE_THICKNESS / 2]),
+                  np.array([TABLE_WIDTH / 2, TABLE_LENGTH / 2, TABLE_THICKNESS / 2])),
+        "net": (np.array([TABLE_CENTRE_X, NET_Y, top + NET_HEIGHT / 2]),
+                np.array([TABLE_WIDTH / 2 + NET_OVERHANG, NET_THICKNESS / 2,
+                          NET_HEIGHT / 2])),
+    }
 
 
 def pair_attributes(p: contacts.PairParameters) -> dict[str, object]:

@@ -8,7 +8,7 @@ time (simulated 120 FPS motion capture → ball EKF).
   tracks it; the state is the estimate ``[p, v]`` after the last camera frame at or before the decision time.
 
 Either state is in the world frame (the launch state's, for which the kernels were chosen): the tracker works in
-the robot frame (:data:`ROBOT_TO_WORLD`). The motion capture's random draws come from their own stream per throw,
+the robot frame (:data:`rskills.sim.world.ROBOT_TO_WORLD`). The motion capture's random draws come from their own stream per throw,
 derived from a seed sequence and the throw's ``key``: a run is reproducible and resumable, and the noise does not
 consume the run's generator (which draws the throws and explores).
 """
@@ -21,12 +21,12 @@ from functools import partial
 import numpy as np
 
 from rskills.perception import GATE_CHI2, GATE_THESIS, BallEKF, MotionCapture, Table
-from rskills.perception.transform import RigidTransform
 from rskills.sim.flight import fly_ball
 from rskills.sim.simulator import Simulator
 from rskills.sim.world import (
     BASE_POSITION,
     CAMERA_RATE,
+    ROBOT_TO_WORLD,
     TABLE_CENTRE_X,
     TABLE_END_Y,
     TABLE_HEIGHT,
@@ -37,8 +37,6 @@ from rskills.skill.strike import launch_state
 
 GATES = {"chi2": GATE_CHI2, "thesis": GATE_THESIS, "none": np.inf}
 """The tracker's validation gates by name: its χ² gate, the thesis code's 100², or none."""
-ROBOT_TO_WORLD = RigidTransform.from_rotvec([0.0, 0.0, 0.0], BASE_POSITION)
-"""The robot (tracker) frame in the world: the arm's base, unrotated."""
 MIN_FRAMES = 5
 """Camera frames the tracker needs before it has an estimate (``BallEKF``'s line-fit initialisation)."""
 

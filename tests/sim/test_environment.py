@@ -31,7 +31,7 @@ def test_spec_and_observations(env):
     ts = env.reset()
     shapes = {k: v.shape for k, v in ts.observation.items()}
     assert shapes == {"joint_positions": (6,), "joint_velocities": (6,), "ball_position": (3,),
-                      "ball_velocity": (3,)}
+                      "ball_velocity": (3,), "ball_measurement": (3,), "ball_measurement_time": ()}
     np.testing.assert_array_equal(ts.observation["joint_positions"], HOME)
     np.testing.assert_array_equal(ts.observation["ball_position"], env.task.last_throw[0])
 
@@ -93,7 +93,8 @@ def test_composer_and_fast_path_give_identical_trajectories(env):
         np.testing.assert_array_equal(ts.observation["ball_position"], sim.ball_position())
         np.testing.assert_array_equal(ts.observation["joint_positions"], sim.joint_positions())
         n += 1
-    assert n * CONTROL_TIMESTEP == pytest.approx(1.5)
+    decided = env.task.outcome is not None  # the referee ends the episode at the ball's first bounce
+    assert decided == (n * CONTROL_TIMESTEP < 1.5 - 1e-9) and n > 100
     assert env.physics.data.time == pytest.approx(sim.time)
 
 

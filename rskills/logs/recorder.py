@@ -21,6 +21,7 @@ from . import messages as m
 from .errors import LogError
 from .foxglove import scene_update
 from .provenance import provenance
+from .rerun_view import RerunView
 from .schema import SCHEMA_NAME, schema_bytes
 
 TYPE_KEY = "rskills.type"  # channel metadata key naming the record type
@@ -117,10 +118,6 @@ class Recorder:
     # ----------------------------------------------------------------- rerun
     def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
                      scene: dict | None) -> None:
-        import rerun as rr
-
-        from .rerun_view import RerunView
-
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":

@@ -29,7 +29,7 @@ SEEDS    ?= 0,1,2,3,4
 RUN ?=
 SAVE ?=
 
-.PHONY: test figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
+.PHONY: test test-fast figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
 
 venv: $(DEV)
 
@@ -45,6 +45,10 @@ $(BENCH): $(DEV)
 
 test: $(DEV)
 	$(PY) -m pytest -q
+
+# The tests not marked slow (pytest -m "not slow"): under a minute.
+test-fast: $(DEV)
+	$(PY) -m pytest -q -m "not slow"
 
 lint: $(DEV)
 	$(PY) -m ruff check rskills experiments tests

@@ -112,7 +112,7 @@ class LearnerConfig:
 
 @dataclass
 class TrackerConfig:
-    """The ball EKF of Section VIII (reference-values.md §1); the gate and R are chosen per experiment."""
+    """The ball EKF of Section VIII (docs/reference-values.md §1); the gate and R are chosen per experiment."""
 
     name: str = "ekf"
     rate_hz: float = 120.0
@@ -175,7 +175,7 @@ class CrKRToyExperiment:
     """The 1-D CrKR toy of Fig. 2: learn γ(s) = tri(ω s) = asin(sin(ω s)) from a demonstration and exploration.
 
     The thesis's code gives the target asin(sin(x)), the cost 10 (tri(s) - γ)², λ = 1 and a unit-variance
-    kernel of squared length-scale 0.5 (reference-values.md §1). With ω = 2π the figure's axis s ∈ [0, 1] is one
+    kernel of squared length-scale 0.5 (docs/reference-values.md §1). With ω = 2π the figure's axis s ∈ [0, 1] is one
     period of the triangle, x = ω s ∈ [0, 2π], and the kernel's length-scale applies in x.
     """
 

@@ -1,7 +1,7 @@
 """ANMS (Algorithm 2) speed: ours against the naive O(n²) algorithm the thesis's code ran.
 
 Data: states uniform in the 6-D unit cube (the hardest case for k-d trees; the table-tennis launch states are
-effectively 5-D), costs uniform in [0, 1), budget 500 (reference-values.md §1), seed 0.
+effectively 5-D), costs uniform in [0, 1), budget 500 (docs/reference-values.md §1), seed 0.
 
 * :func:`bench_anms` — one selection from scratch at n = 100,000: ``anms`` (divide and conquer with SciPy
   k-d trees and budget pruning) against ``anms_naive`` (Algorithm 2 as written). The naive version is timed

@@ -8,7 +8,7 @@ Two cases, both on 6-D states:
   ``fit`` from scratch on the n + 1 samples (O(n³)). Either one SE-ARD kernel shared by all outputs (the
   headline: one factor, one triangular solve per state) or one kernel per output as in the thesis's code
   (13 factors). States are drawn from the thesis code's launch distribution; kernels use its fitted
-  hyper-parameters (reference-values §1, converted by σ_f² = v, l_d² = L_d).
+  hyper-parameters (docs/reference-values.md §1, converted by σ_f² = v, l_d² = L_d).
 * **GP fit** with marginal-likelihood optimisation (eq. 6–7) on 500 points drawn from a known SE-ARD GP:
   L-BFGS-B with the analytic gradient (eq. 7) from the current hyper-parameters and 3 random starts.
   Baseline: the same optimiser from the same starts with finite-difference gradients.

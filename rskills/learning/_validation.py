@@ -137,3 +137,10 @@ def jittered_cholesky(matrix: np.ndarray, jitter: float) -> tuple[np.ndarray, fl
                                   f"{used:.3g} added to its diagonal (cap {cap:.3g}); check for NaN "
                                   "hyper-parameters or a kernel that is not positive semi-definite") from None
             used = min(used * 10.0, cap) if used > 0 else cap * 1e-8
+
+
+def uncertainty(return_std: bool, return_var: bool) -> bool:
+    """Whether a ``predict(..., return_std=, return_var=)`` needs the variance; both at once is an error."""
+    if return_std and return_var:
+        raise ValueError("predict: ask for return_std or return_var, not both")
+    return bool(return_std or return_var)

@@ -4,7 +4,7 @@ The incremental version, for samples that arrive one at a time, is in ``anms_inc
 
 Every sample gets a *radius*: the Euclidean distance, in the raw state space, to the nearest sample of lower
 cost; the lowest-cost sample gets an infinite radius. The ``budget`` samples with the largest radii are the
-ones regressed on (reference-values.md §1: budget 500, every sample kept).
+ones regressed on (docs/reference-values.md §1: budget 500, every sample kept).
 
 Tie rule, shared by every function here so that they select exactly the same samples:
 

@@ -28,6 +28,7 @@ from rskills.learning._validation import (
     finite_vector,
     jittered_cholesky,
     non_negative,
+    uncertainty,
 )
 from rskills.learning.kernels import Kernel
 
@@ -382,7 +383,7 @@ class CrKR:
         single = array.ndim == 1
         return finite_rows("states S", array[None, :] if single else array, cols=self._d), single
 
-    def predict(self, S, return_var: bool = False):
+    def predict(self, S, return_std: bool = False, return_var: bool = False):
         """CrKR mean ``γ̄(s) = k(s)ᵀ(K + λC)⁻¹Γ`` and variance ``σ²(s)`` (Algorithm 1) at each state.
 
         With no samples this is the prior: mean 0, variance ``k(s, s)`` (``+ λ`` for ``"kober"``).
@@ -391,15 +392,18 @@ class CrKR:
         ----------
         S : array_like, shape (m, d) or (d,)
             States (a 1-D array is one state).
+        return_std : bool
+            Also return the standard deviation σ(s) (scikit-learn's convention).
         return_var : bool
-            Also return the variance.
+            Also return the variance σ²(s) instead (not with ``return_std``).
 
         Returns
         -------
         mean : ndarray, shape (m, G) or (G,)
-        var : ndarray, shape (m, G) or (G,)
-            Per output (equal across outputs with a shared kernel), clipped at 0; only if ``return_var``.
+        std or var : ndarray, shape (m, G) or (G,)
+            Per output (equal across outputs with a shared kernel; the variance clipped at 0); only if asked for.
         """
+        return_var = uncertainty(return_std, return_var)
         S, single = self._states(S)
         if self._G is None:
             raise ValueError("the number of outputs G is not known yet: pass n_outputs, bounds or one kernel "
@@ -421,7 +425,9 @@ class CrKR:
         if single:
             mean = mean[0]
             var = None if var is None else var[0]
-        return (mean, var) if return_var else mean
+        if not return_var:
+            return mean
+        return (mean, np.sqrt(var)) if return_std else (mean, var)
 
     def sample(self, S, rng: np.random.Generator) -> np.ndarray:
         """Exploration (Algorithm 1): each output drawn independently from ``N(γ̄(s), σ²(s))``, truncated to

@@ -6,7 +6,7 @@ import numpy as np
 from scipy.linalg import LinAlgError, cho_solve, lapack, solve_triangular
 from scipy.optimize import minimize
 
-from rskills.learning._validation import finite_rows, jittered_cholesky, non_negative, positive
+from rskills.learning._validation import finite_rows, jittered_cholesky, non_negative, positive, uncertainty
 from rskills.learning.kernels import Kernel
 
 LOG_BOUNDS = (float(np.log(1e-5)), float(np.log(1e5)))
@@ -118,7 +118,7 @@ class GaussianProcess:
 
     # --------------------------------------------------------------------------------------------- predict
 
-    def predict(self, X, return_var: bool = False):
+    def predict(self, X, return_std: bool = False, return_var: bool = False):
         """Posterior mean ``f(x*) = k*ᵀ (K + σ_n² I)⁻¹ y`` and variance ``k(x*, x*) - k*ᵀ (K + σ_n² I)⁻¹ k*``
         (eq. 3) of the latent function at each row of ``X``.
 
@@ -128,16 +128,19 @@ class GaussianProcess:
         ----------
         X : array_like, shape (m, d)
             Test inputs.
+        return_std : bool
+            Also return the standard deviation (scikit-learn's convention).
         return_var : bool
-            Also return the variance.
+            Also return the variance instead (not with ``return_std``).
 
         Returns
         -------
         mean : ndarray, shape (m,) or (m, k)
             As the training ``y`` was (m,) before ``fit``.
-        var : ndarray, shape (m,)
-            Latent variance (without σ_n²), clipped at 0; only if ``return_var``.
+        std or var : ndarray, shape (m,)
+            Latent standard deviation or variance (without σ_n²; the variance clipped at 0); only if asked for.
         """
+        return_var = uncertainty(return_std, return_var)
         X = finite_rows("GP test inputs X", X)
         k = 1 if self._y is None else self._y.shape[1]
         if self._X is None or self._X.shape[0] == 0:
@@ -150,7 +153,9 @@ class GaussianProcess:
                 V = solve_triangular(self._L, Ks, lower=True, check_finite=False)
                 var = np.maximum(self.kernel_.diag(X) - np.einsum("ij,ij->j", V, V), 0.0)
         mean = mean[:, 0] if self._vector_y else mean
-        return (mean, var) if return_var else mean
+        if not return_var:
+            return mean
+        return (mean, np.sqrt(var)) if return_std else (mean, var)
 
     # --------------------------------------------------------------------------- marginal likelihood
 

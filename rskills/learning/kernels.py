@@ -212,7 +212,7 @@ THESIS_TABLE_TENNIS = np.array([
     [4.554, 12.07, 9.025, 10.12, 7.676, 14.03, 8.221],
 ])
 """The thesis code's table-tennis kernels, one per output (q1–q6, q̇1–q̇6, t_hit), over the 6-D launch state
-(reference-values.md §1)."""
+(docs/reference-values.md §1)."""
 
 
 def thesis_table_tennis_kernels() -> list[SEARD]:

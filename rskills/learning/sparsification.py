@@ -153,9 +153,10 @@ class SparseCrKR:
 
     # ---------------------------------------------------------------------------------- prediction
 
-    def predict(self, S, return_var: bool = False):
-        """The inner CrKR's mean (and variance) at states S (m, d) or (d,); see :meth:`CrKR.predict`."""
-        return self.crkr.predict(S, return_var=return_var)
+    def predict(self, S, return_std: bool = False, return_var: bool = False):
+        """The inner CrKR's mean (and standard deviation or variance) at states S (m, d) or (d,); see
+        :meth:`CrKR.predict`."""
+        return self.crkr.predict(S, return_std=return_std, return_var=return_var)
 
     def sample(self, S, rng: np.random.Generator) -> np.ndarray:
         """Exploration by the inner CrKR (Algorithm 1); see :meth:`CrKR.sample`."""

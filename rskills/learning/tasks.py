@@ -15,7 +15,7 @@ from rskills.learning.cost import saturating_cost
 
 LAUNCH_LOW = np.array([-0.75, -2.0, 1.55, -0.25, 2.75, 2.25])
 LAUNCH_HIGH = np.array([-0.25, -2.0, 2.05, 0.25, 3.25, 2.75])
-"""The thesis code's launch distribution: x, y, z [m], ẋ, ẏ, ż [m/s] (reference-values.md §1; y is fixed)."""
+"""The thesis code's launch distribution: x, y, z [m], ẋ, ẏ, ż [m/s] (docs/reference-values.md §1; y is fixed)."""
 
 
 @dataclass(frozen=True)

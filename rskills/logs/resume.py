@@ -35,6 +35,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from rskills.logs.errors import LogError
 from rskills.logs.messages import Record
 from rskills.logs.provenance import git_state

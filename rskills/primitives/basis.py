@@ -2,7 +2,7 @@
 
 Every basis function is ``ψ_i(x) = exp(-h_i (x - c_i)²)`` with a centre ``c_i`` and an inverse width ``h_i``.
 The thesis's width rule makes neighbouring Gaussians overlap at 0.65 of their spacing:
-``h_i = 1 / (0.65 Δc_i)²`` (reference-values.md §1).
+``h_i = 1 / (0.65 Δc_i)²`` (docs/reference-values.md §1).
 
 The cumulative integrals ψ′ and ψ″ of eq. 17, and the Gram matrix ∫ψ_i ψ_j, are computed in closed form with
 ``scipy.special.erf``; they are exact to floating-point precision, not approximated by quadrature as in the

@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from rskills.primitives.trajectory import Trajectory
 from rskills.primitives.tracking import reference_at
+from rskills.primitives.trajectory import Trajectory
 from rskills.sim.robots import BIOROB
 from rskills.sim.spec import RobotSpec
 

@@ -1,7 +1,7 @@
 """Calibrated ball contact parameters: one explicit ``<pair>`` per surface the ball can touch.
 
 MuJoCo's default contacts do not bounce, and soft ones let a fast ball tunnel through the 1 cm paddle
-(reference-values §2). Every ball contact is therefore an explicit ``<pair>`` with the *direct* form of
+(docs/reference-values.md §2). Every ball contact is therefore an explicit ``<pair>`` with the *direct* form of
 ``solref`` — ``(-stiffness, -damping)``, a mass-normalised spring–damper — and a flat impedance ``solimp``
 (``d`` = 0.99 at any depth, so that restitution does not depend on penetration). The stiffness puts about 7.5
 timesteps in a contact (ω·h ≈ 0.42, so that where in a step a contact begins changes its restitution by at most

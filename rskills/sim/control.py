@@ -30,7 +30,7 @@ from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
 from rskills.sim.blocks import block_ends, swing_at, swing_reference
 from rskills.sim.simulator import Simulator, as_slice
-from rskills.sim.swing_check import check_swing
+from rskills.sim.swing_check import SwingRefused, check_swing
 
 KP = np.array([300.0, 400.0, 150.0, 15.0, 25.0, 10.0])
 """Default position gains [N·m/rad] (natural frequency ≈ 40 rad/s for the arm's inertia at ``HOME``)."""

@@ -2,7 +2,7 @@
 
 During a trial it stores
 * the ball's state at ``t_hit``, and the paddle position from the forward kinematics of the *measured* joints at
-  ``t_hit`` (``mj_kinematics`` on a scratch ``MjData``; reference-values §3);
+  ``t_hit`` (``mj_kinematics`` on a scratch ``MjData``; docs/reference-values.md §3);
 * whether the paddle touched the ball (a ball–paddle contact seen at any time before the next bounce);
 * the next bounce after ``t_hit``: the first contact of the ball with the table, the net or the floor that
   *begins* after ``t_hit`` (contacts with the arm are not bounces), where it was and the ball's velocity then.

@@ -23,13 +23,13 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from rskills.primitives import QPMP, Limits, Trajectory
-from rskills.sim import world
 from rskills.primitives.demo import swing_demonstration
+from rskills.sim import world
 from rskills.sim.flight import first_bounce, fly_ball
 from rskills.sim.index import WorldIndex
 from rskills.sim.robots import BIOROB
-from rskills.sim.spec import RobotSpec
 from rskills.sim.simulator import Simulator
+from rskills.sim.spec import RobotSpec
 
 TILT = 0.5
 """Upward tilt [rad] of the default paddle face normal (see :data:`NORMAL`)."""

@@ -31,7 +31,8 @@ class SwingRefused(ValueError):
 
 def check_swing(swing: Trajectory, *, robot: RobotSpec = BIOROB, position_tolerance: float = POSITION_TOLERANCE,
                 velocity_tolerance: float = VELOCITY_TOLERANCE) -> None:
-    """Refuse a swing without one column per joint of ``robot``, not finite, outside the joint limits or over the velocity limit.
+    """Refuse a swing without one column per joint of ``robot``, not finite, outside the joint limits or over the
+    velocity limit.
 
     Parameters
     ----------

@@ -1,4 +1,4 @@
-"""The ball thrower: uniform launch states, and the fixed test set (thesis Section VII; reference-values §1)."""
+"""The ball thrower: uniform launch states, and the fixed test set (thesis Section VII; docs/reference-values.md §1)."""
 
 from __future__ import annotations
 

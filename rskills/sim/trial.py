@@ -29,8 +29,8 @@ import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
-from rskills.sim.collision import INTERVAL, CollisionChecker
 from rskills.sim.blocks import block_ends
+from rskills.sim.collision import INTERVAL, CollisionChecker
 from rskills.sim.control import ArmController, BlockLog
 from rskills.sim.referee import Referee, TrialOutcome, not_executed
 from rskills.sim.simulator import Simulator

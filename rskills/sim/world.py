@@ -82,7 +82,7 @@ BALL_INERTIA = 2.0 / 3.0 * BALL_MASS * BALL_RADIUS**2
 """Hollow thin shell, (2/3) m r² [kg·m²]."""
 FLUIDCOEF = (DRAG_COEFFICIENT / 2, 0.25, 0.015, 1.0, 1.051)
 """MuJoCo ellipsoid-model coefficients: blunt drag (= C_d / 2 in MuJoCo's convention), slender drag, angular drag,
-Kutta lift, Magnus lift (reference-values §2; Magnus ≈ 1.47 with the added-mass term)."""
+Kutta lift, Magnus lift (docs/reference-values.md §2; Magnus ≈ 1.47 with the added-mass term)."""
 BALL_PARK = np.array([3.0, 3.0, BALL_RADIUS])
 """Where an unused ball rests [m]: on the floor, far from everything."""
 FAR_AWAY = np.array([50.0, 50.0, 50.0])

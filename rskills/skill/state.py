@@ -8,9 +8,9 @@ time (simulated 120 FPS motion capture → ball EKF).
   tracks it; the state is the estimate ``[p, v]`` after the last camera frame at or before the decision time.
 
 Either state is in the world frame (the launch state's, for which the kernels were chosen): the tracker works in
-the robot frame (:data:`rskills.sim.world.ROBOT_TO_WORLD`). The motion capture's random draws come from their own stream per throw,
-derived from a seed sequence and the throw's ``key``: a run is reproducible and resumable, and the noise does not
-consume the run's generator (which draws the throws and explores).
+the robot frame (:data:`rskills.sim.world.ROBOT_TO_WORLD`). The motion capture's random draws come from their own
+stream per throw, derived from a seed sequence and the throw's ``key``: a run is reproducible and resumable, and
+the noise does not consume the run's generator (which draws the throws and explores).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ referee's outcome; and the scripted striker's demonstrations.
 * :class:`Striker` — plan → execute → referee for one throw, on its own simulator; the swing may not start before
   the decision it was planned on.
 
-* :data:`OUTPUT_LOW`, :data:`OUTPUT_HIGH` — bounds of the 13-D output (reference-values.md §1, adapted: the
+* :data:`OUTPUT_LOW`, :data:`OUTPUT_HIGH` — bounds of the 13-D output (docs/reference-values.md §1, adapted: the
   joint velocities to the robot's velocity limits and ``t_hit`` to what a swing of
   :data:`scripted.SWING_DURATION` can reach in this simulator, see :func:`output_bounds`).
 * :func:`plan_swing` — the swing for a goal: from the scripted striker's backswing pose at rest
@@ -24,7 +24,6 @@ import numpy as np
 from rskills.primitives import QPMP, QPMPInfeasibleError, Trajectory
 from rskills.sim.referee import TrialOutcome, not_executed
 from rskills.sim.robots import BIOROB
-from rskills.sim.spec import RobotSpec
 from rskills.sim.scripted import (
     SWING_DURATION,
     Kinematics,
@@ -35,6 +34,7 @@ from rskills.sim.scripted import (
     swing_limits,
 )
 from rskills.sim.simulator import Simulator
+from rskills.sim.spec import RobotSpec
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.sim.trial import run_trial
 

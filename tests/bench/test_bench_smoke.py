@@ -1,4 +1,5 @@
-"""Smoke test of ``python -m rskills.bench --quick``: the files and their keys, never the times."""
+"""``python -m rskills.bench --quick``: the files, and numbers consistent with one another (never the times'
+values: a shared machine's wall clock decides no test)."""
 
 import json
 
@@ -37,6 +38,24 @@ def test_json_has_machine_and_every_case(quick_run):
         for baseline in case["baselines"].values():
             assert baseline.get("available", True) is False or "seconds_median" in baseline, name
         assert all(isinstance(target["met"], bool) for target in case["targets"]), name
+
+
+def test_times_ratios_and_verdicts_agree_with_one_another(quick_run):
+    """Every time is a positive duration with min <= median; every speed-up is baseline / ours; every target's
+    verdict is its comparison of the measured value with the threshold it states."""
+    results, _ = quick_run
+    for name in TABLE_CASES:
+        case = results["cases"][name]
+        ours = case["ours"]
+        assert 0 < ours["seconds_min"] <= ours["seconds_median"] and ours["repeats"] >= 1, name
+        for baseline in case["baselines"].values():
+            if "speedup_median" in baseline and "seconds_median" in baseline:
+                assert baseline["speedup_median"] == pytest.approx(baseline["seconds_median"] / ours["seconds_median"])
+            if "logging_fraction_of_compute" in baseline:
+                assert 0 < baseline["logging_fraction_of_compute"]
+        for target in case["targets"]:
+            if "seconds_max" in target:
+                assert target["met"] == (ours["seconds_median"] <= target["seconds_max"]), name
 
 
 def test_baselines_and_ratios_are_recorded(quick_run):

@@ -5,8 +5,8 @@ import pytest
 from paths import run
 
 from rskills.sim import Simulator
-from rskills.skill import strike
 from rskills.sim import test_set as fixed_test_set
+from rskills.skill import strike
 
 SHORT = ("experiment=play", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
          "logging.progress=false")

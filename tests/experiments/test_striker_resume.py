@@ -4,9 +4,8 @@ import json
 
 import numpy as np
 import pytest
-from paths import compose, run
-
 from omegaconf import OmegaConf
+from paths import compose, run
 
 from experiments.run import run_experiment
 from rskills.logs import resume

@@ -247,3 +247,23 @@ def test_bad_constructor_arguments():
         CrKR([SEARD(1.0, [1.0]), SEARD(1.0, [1.0, 1.0])])
     with pytest.raises(TypeError, match=r"kernels\[1\]"):
         CrKR([SE(1.0, 1.0), "SE"])
+
+
+def test_return_std_is_the_square_root_of_return_var_for_the_gp_crkr_and_sparse_crkr():
+    from rskills.learning import GaussianProcess, SparseCrKR
+
+    rng = np.random.default_rng(4)
+    S, costs = rng.uniform(-1, 1, (12, 3)), rng.uniform(0.1, 1.0, 12)
+    Gamma = np.column_stack([np.sin(3 * S[:, 0]), S[:, 1]])
+    models = [CrKR(SHARED, lam=0.5).fit(S, Gamma, costs),
+              SparseCrKR(CrKR(SHARED, lam=0.5), 6, "anms").fit(S, Gamma, costs),
+              GaussianProcess(SHARED, noise_variance=0.1).fit(S, Gamma)]
+    queries = rng.uniform(-1, 1, (5, 3))
+    for model in models:
+        mean_v, var = model.predict(queries, return_var=True)
+        mean_s, std = model.predict(queries, return_std=True)
+        np.testing.assert_array_equal(mean_s, mean_v)
+        np.testing.assert_array_equal(std, np.sqrt(var))
+        assert np.all(std > 0)
+        with pytest.raises(ValueError, match="not both"):
+            model.predict(queries, return_std=True, return_var=True)

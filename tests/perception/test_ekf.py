@@ -208,8 +208,9 @@ def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
         plain.update(t, z)
         noisy.update(t, z)
     np.testing.assert_allclose(plain.covariance, noisy.covariance)  # no bounce yet
-    assert plain.update(0.5, [0.0, 0.5, 0.05]) is not None
-    assert noisy.update(0.5, [0.0, 0.5, 0.05]) is not None
+    # the same verdict on a measurement after the bounce (the gate refuses it): only the covariance differs
+    assert plain.update(0.5, [0.0, 0.5, 0.05]) == noisy.update(0.5, [0.0, 0.5, 0.05]) == TrackStatus.REJECTED
+    assert plain.time == noisy.time == 0.5  # both predicted across the bounce
     assert np.trace(noisy.covariance[3:, 3:]) > np.trace(plain.covariance[3:, 3:])
     with pytest.raises(ValueError, match="bounce_std"):
         BallEKF(bounce_std=-1.0)

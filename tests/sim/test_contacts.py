@@ -1,4 +1,4 @@
-"""Calibrated contacts: ITTF drop bounce and paddle restitution (reference-values §2)."""
+"""Calibrated contacts: ITTF drop bounce and paddle restitution (docs/reference-values.md §2)."""
 
 import numpy as np
 import pytest

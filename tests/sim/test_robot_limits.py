@@ -5,13 +5,13 @@ import pytest
 
 from rskills.primitives import Trajectory
 from rskills.sim import HOME, Simulator, fly_ball
-from rskills.skill import strike as striker
 from rskills.sim import test_set as throws
 from rskills.sim.control import ArmController
-from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.robots import BIOROB
 from rskills.sim.scripted import Kinematics, backswing_start, scripted_swing, strike_velocity, swing_limits
+from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.trial import run_trial
+from rskills.skill import strike as striker
 
 FAST = BIOROB.with_limits(qd_max=[3.0] * 6)
 """The BioRob with the thesis's ±3 rad/s (its own limit is 2.617 rad/s)."""

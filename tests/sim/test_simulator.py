@@ -1,6 +1,5 @@
 """The fast path: input checks, readings, PD servo mode, collisions, determinism."""
 
-import mujoco
 import numpy as np
 import pytest
 

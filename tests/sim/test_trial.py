@@ -9,9 +9,9 @@ from rskills.primitives import Trajectory
 from rskills.sim import HOME, Q_MAX, Q_MIN, VELOCITY_LIMIT, Simulator
 from rskills.sim import test_set as throws
 from rskills.sim.control import ArmController
-from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.referee import BOUNCE_CODES, NOT_EXECUTED_COST, TrialOutcome
 from rskills.sim.scripted import Kinematics, scripted_swing
+from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.trial import run_trial
 from rskills.sim.world import NET_Y
 

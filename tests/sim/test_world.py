@@ -11,7 +11,6 @@ from rskills.sim import arm, contacts, world
 from rskills.sim.entities import build_world, compile_world
 from rskills.sim.robots import BIOROB, ONE_DOF
 
-
 BALL_PAIRS = world.ball_pairs(arm.ARM_GEOM_NAMES)
 
 

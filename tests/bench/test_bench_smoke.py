@@ -8,6 +8,8 @@ import pytest
 from rskills.bench.__main__ import main
 from rskills.bench.report import render_markdown
 
+pytestmark = pytest.mark.slow  # the module's fixture runs every benchmark once
+
 TABLE_CASES = ("qpmp_equality", "qpmp_limits", "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
                "sim_trial")
 """Cases with a speed goal from the issues; the others (hitting_dmp, crkr_add_per_output, anms_incremental, the

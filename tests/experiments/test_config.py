@@ -49,6 +49,7 @@ def test_a_wrong_type_in_an_experiment_names_the_key(compose_config):
     assert "tf" in str(error.value) + str(error.value.__cause__)
 
 
+@pytest.mark.slow
 def test_a_bad_override_fails_before_any_work(tmp_path):
     run_dir = tmp_path / "run"
     result = subprocess.run(

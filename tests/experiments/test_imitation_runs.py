@@ -86,6 +86,7 @@ def test_the_same_config_twice_gives_identical_messages(runs, tmp_path):
     assert messages(runs["fig7"].path) == messages(again)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["fig3", "fig4", "fig5", "fig6", "fig7", "fig8"])
 def test_a_figure_drawn_twice_is_byte_identical(runs, tmp_path, name):
     spec = FIGURES[name]
@@ -100,6 +101,7 @@ def test_a_missing_run_names_the_make_target(tmp_path):
         FIGURES["fig5"].open_runs([tmp_path / "nowhere"])
 
 
+@pytest.mark.slow
 def test_a_joblib_multirun_writes_one_log_per_job(tmp_path):
     result = subprocess.run(
         [sys.executable, "-m", "experiments.run", "-m", "experiment=fig4", "primitive.qpmp.n_basis=30,60",

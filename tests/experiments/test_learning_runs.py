@@ -23,6 +23,7 @@ def test_fig2_runs_the_thesis_toy(tmp_path):
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
 
 
+@pytest.mark.slow
 def test_sparsification_study_keeps_its_budgets(tmp_path):
     reader = run(tmp_path, "experiment=sparsification", "experiment.samples=400", "experiment.full_limit=200",
                  "experiment.evaluate_every=100", "experiment.test_states=50", "learner.budget=60")

@@ -39,6 +39,7 @@ def test_an_unplannable_goal_is_an_infeasible_outcome_not_a_crash(sim, change, r
     assert not outcome.executed and not outcome.hit and outcome.infeasible == plan.infeasible
 
 
+@pytest.mark.slow
 def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     first = run(tmp_path / "a", *SHORT)
     epochs = [m.values for m in first.read("/epoch")]
@@ -81,6 +82,7 @@ def test_fig9_is_drawn_from_one_run_per_lambda(tmp_path):
     assert len(figure.axes[1].lines) == 2
 
 
+@pytest.mark.slow
 def test_the_launcher_and_the_number_of_workers_do_not_change_results(tmp_path):
     """The same sweep with the basic launcher and with joblib on 2 workers gives identical trials."""
     import subprocess
@@ -111,6 +113,7 @@ def test_the_launcher_and_the_number_of_workers_do_not_change_results(tmp_path):
                 np.testing.assert_array_equal(a[key], b[key])
 
 
+@pytest.mark.slow
 def test_a_sweep_records_every_nth_trial_and_the_last_test_set_decimated(tmp_path, sim):
     every, nth = 5, 4
     config = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=3", "experiment.test_throws=3",

@@ -87,6 +87,7 @@ def test_a_bad_state_source_fails_at_start_up(tmp_path, override, message):
     assert not (tmp_path / "checkpoint.npz").exists()
 
 
+@pytest.mark.slow
 def test_an_interrupted_ekf_run_resumes_to_the_same_records(ekf_run, tmp_path, monkeypatch):
     from test_striker_resume import Interrupted, content, interrupt_after
 

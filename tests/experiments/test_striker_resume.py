@@ -53,6 +53,7 @@ def uninterrupted(tmp_path_factory):
     return content(run(tmp_path_factory.mktemp("whole"), *TINY))
 
 
+@pytest.mark.slow
 def test_a_run_interrupted_after_an_epoch_resumes_to_the_same_log(tmp_path, monkeypatch, uninterrupted):
     with monkeypatch.context() as m:
         interrupt_after(m, 1)
@@ -65,6 +66,7 @@ def test_a_run_interrupted_after_an_epoch_resumes_to_the_same_log(tmp_path, monk
     assert not (tmp_path / "checkpoint.npz").exists() and not (tmp_path / "log.previous.mcap").exists()
 
 
+@pytest.mark.slow
 def test_a_killed_run_with_a_truncated_log_resumes_from_the_last_epoch_in_the_log(tmp_path, monkeypatch,
                                                                                   uninterrupted, caplog):
     with monkeypatch.context() as m:
@@ -91,6 +93,7 @@ def test_a_finished_run_is_skipped(tmp_path, caplog):
     assert any("finished already" in r.getMessage() for r in caplog.records)
 
 
+@pytest.mark.slow
 def test_a_finished_run_with_another_config_is_refused(tmp_path):
     run(tmp_path, *TINY)
     with pytest.raises(CheckpointError, match=r"another config.*learner\.lam"):

@@ -1,12 +1,14 @@
 """Real (small) runs of the tracking experiments: Fig. 11 and the accuracy study."""
 
 import numpy as np
+import pytest
 from paths import run
 
 from rskills.figures import FIGURES
 from rskills.figures.save import save
 
 
+@pytest.mark.slow
 def test_fig11_tracks_a_bouncing_throw(tmp_path):
     reader = run(tmp_path, "experiment=fig11")
     summary = reader.read("/tracking/2mm/3pct/chi2/summary")[0].values
@@ -23,6 +25,7 @@ def test_fig11_tracks_a_bouncing_throw(tmp_path):
     assert [p.read_bytes() for p in first] == [p.read_bytes() for p in second]
 
 
+@pytest.mark.slow
 def test_the_gate_is_what_rejects_outliers(tmp_path):
     reader = run(tmp_path, "experiment=tracking", "experiment.throws=2", "experiment.noise_stds=[0.002]",
                  "experiment.outlier_rates=[0.1]", "experiment.gates=[chi2,none]")
@@ -34,6 +37,7 @@ def test_the_gate_is_what_rejects_outliers(tmp_path):
     FIGURES["tracking"].draw([reader])
 
 
+@pytest.mark.slow
 def test_a_recorded_stream_replays_through_the_same_tracker(tmp_path):
     from omegaconf import OmegaConf
 

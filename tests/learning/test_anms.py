@@ -26,6 +26,7 @@ def samples(draw, max_n: int = 300):
     return states, costs, budget
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(samples())
 def test_anms_equals_naive(case):
@@ -76,6 +77,7 @@ class _SmallIncremental(IncrementalANMS):
     BRUTE_MAX = 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cls", [IncrementalANMS, _SmallIncremental])
 @pytest.mark.parametrize("seed", range(4))
 def test_incremental_equals_anms_after_every_add(cls, seed):

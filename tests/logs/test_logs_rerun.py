@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from rerun.chunk import RrdReader
 
-from rskills.logs import Recorder
+from rskills.logs import LogReader, Recorder
 from rskills.logs.replay import main, replay
 from rskills.logs.rerun_view import covariance_ellipsoid, rotation_to_quaternion
 
@@ -78,4 +78,5 @@ def test_live_falls_back_to_off_when_viewer_cannot_spawn(tmp_path, monkeypatch):
         rec = Recorder(tmp_path / "log.mcap", experiment="unit", config={}, seed=0, rerun="live")
     with rec:
         rec.metrics("/eval", rmse=1.0)
-    assert rec._view is None
+    assert rec.rrd_path is None and not list(tmp_path.glob("*.rrd"))  # no Rerun output, the MCAP log whole
+    assert [r.values["rmse"] for r in LogReader(tmp_path / "log.mcap").read("/eval")] == [1.0]

@@ -46,15 +46,17 @@ def test_filterpy_shape_pitfall_is_real_and_handled():
     H = np.hstack([np.eye(3), np.zeros((3, 3))])
     kf.update(np.ones(3), lambda x: H, lambda x: H @ x)
     assert kf.x.shape == (6, 3)
-    # ours: (3,) and (3, 1) give the same result and the state stays a (6, 1) column
+    # ours: (3,) and (3, 1) give the same result
     flat, column = BallEKF(table=None), BallEKF(table=None)
     t, _, z = straight_stream(12)
     for ti, zi in zip(t, z):
         flat.update(ti, zi)
         column.update(ti, zi.reshape(3, 1))
-        assert flat._kf.x.shape == (6, 1) or not flat.has_estimate
-    np.testing.assert_array_equal(flat.state, column.state)
-    assert flat._kf.x.shape == (6, 1) and flat.state.shape == (6,)
+        if flat.has_estimate:  # the same estimate after every frame, a (6,) state and a (6, 6) covariance
+            np.testing.assert_array_equal(flat.state, column.state)
+            assert flat.state.shape == (6,) and flat.covariance.shape == (6, 6)
+    assert flat.has_estimate
+    np.testing.assert_array_equal(flat.covariance, column.covariance)
     with pytest.raises(ValueError, match="shape"):
         flat.update(1.0, np.ones(4))
 

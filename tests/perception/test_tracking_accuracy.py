@@ -31,6 +31,7 @@ def runs():
     return out
 
 
+@pytest.mark.slow
 def test_every_injected_outlier_is_rejected(runs):
     outliers = sum(int(rec.is_outlier.sum()) for rec, *_ in runs)
     assert outliers > 10

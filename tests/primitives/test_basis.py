@@ -17,6 +17,7 @@ def test_phase_basis_centres_are_evenly_spaced_in_time():
     np.testing.assert_allclose(-np.log(basis.centres) / 4.0, np.linspace(0, 1, 100), atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("basis", [GaussianBasis.in_time(20, 0.2, 0.9), GaussianBasis.in_phase(15, 4.0)])
 def test_closed_form_integrals_match_fine_quadrature(basis):
     x = np.linspace(0.0, 1.0, 200_001)

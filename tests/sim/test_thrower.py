@@ -40,6 +40,7 @@ def test_bad_arguments():
         Thrower().sample(np.random.RandomState(0))
 
 
+@pytest.mark.slow
 def test_test_set_reaches_the_robot_in_the_air_and_would_land_on_its_half(sim):
     """Thesis: the ball reaches the robot in ~0.5–0.7 s, 0.6–0.95 m above the table, before it bounces."""
     shoulder = BASE_POSITION + np.array([0.0, 0.0, LINK_OFFSETS[0]])

@@ -1,10 +1,12 @@
 """No MuJoCo warnings over many random throws with the arm holding a random pose (ball may hit it)."""
 
 import numpy as np
+import pytest
 
 from rskills.sim import HOME, STEPS_PER_FRAME, Thrower
 
 
+@pytest.mark.slow
 def test_no_warnings_over_1000_random_throws(sim):
     rng = np.random.default_rng(42)
     thrower = Thrower()

@@ -2,6 +2,7 @@
 records for the same seed."""
 
 import numpy as np
+import pytest
 
 from rskills.logs import LogReader, Recorder
 from rskills.sim.robots import BIOROB
@@ -27,6 +28,7 @@ def records(reader):
     return out
 
 
+@pytest.mark.slow
 def test_the_composer_backend_gives_the_fast_paths_records(tmp_path):
     fast = run(tmp_path / "fast.mcap", Striker(BIOROB, 0.5))
     striker = composer_striker(BIOROB, 0.5)

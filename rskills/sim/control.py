@@ -268,7 +268,7 @@ class ArmController:
         return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp.copy(), bvel.copy(), pp[:n], torque), stopped
 
     def hold_reference(self, q: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """References holding ``q`` at rest for ``count`` blocks: q (count, 6), zero velocity, gravity torques."""
+        """References holding ``q`` at rest for ``count`` blocks: q (count, dofs), zero velocity, gravity torques."""
         q = np.asarray(q, dtype=float)
         tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
         return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))

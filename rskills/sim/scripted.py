@@ -10,7 +10,7 @@ it uses the simulator's exact ball flight.
 * :func:`scripted_swing` — for a throw: the ball's position at a chosen ``t_hit``, the joint goal and velocity there,
   and a QPMP swing to it from a backswing pose at rest, within the joint and velocity limits.
 
-Limits and poses are a :class:`~rskills.sim.robots.RobotSpec`'s: the kinematics' (``Kinematics.robot``), the
+Limits and poses are a :class:`~rskills.sim.spec.RobotSpec`'s: the kinematics' (``Kinematics.robot``), the
 simulator's (``sim.robot``), or a ``robot`` parameter defaulting to the BioRob for the pure functions.
 """
 

@@ -146,3 +146,16 @@ def test_importing_rskills_sim_imports_nothing_else_and_no_module_twice():
     result = subprocess.run([sys.executable, "-c", everything], capture_output=True, text=True, cwd=ROOT, env=env,
                             timeout=120, check=True)
     assert result.stdout.strip() == "[]"
+
+
+def test_no_experiment_module_holds_a_loop_and_each_is_short():
+    """Experiments read their config, build library objects and call them (docs/architecture.md)."""
+    for path in sorted((ROOT / "experiments").glob("*.py")):
+        if path.name in ("schema.py", "__init__.py"):
+            continue
+        tree = ast.parse(path.read_text())
+        loops = [node.lineno for node in ast.walk(tree) if isinstance(node, ast.For | ast.While | ast.AsyncFor)]
+        if path.name != "run.py":  # run.py's start-up checks loop over the choices, not over trials
+            assert loops == [], f"{path.name} loops at lines {loops}"
+        limit = 145 if path.name == "run.py" else 80  # run.py: the Hydra entry point and its start-up checks
+        assert len(path.read_text().splitlines()) <= limit, path.name

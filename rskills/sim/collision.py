@@ -48,8 +48,8 @@ class SwingCollision:
 
     @property
     def pair(self) -> str:
-        """``"geom1/geom2"``, names sorted."""
-        return "/".join(sorted((self.geom1, self.geom2)))
+        """``"geom1 + geom2"``, names sorted (names hold slashes: ``arm/paddle``)."""
+        return " + ".join(sorted((self.geom1, self.geom2)))
 
 
 class CollisionChecker:

@@ -71,7 +71,7 @@ class TrialOutcome:
         The planned swing collides (not executed), or the arm touched the table, net, floor or itself while
         executing.
     collisions : tuple of str
-        The colliding geom pairs, ``"geom1/geom2"``.
+        The colliding geom pairs, ``"geom1 + geom2"`` (e.g. ``"arm/link1 + arm/paddle"``).
     infeasible : str or None
         Why the swing was not executed, or None.
     returned : bool
@@ -194,7 +194,7 @@ class Referee:
                     active.add(other)
             elif self._arm[g1] or self._arm[g2]:
                 names = sorted((self.model.geom(g1).name, self.model.geom(g2).name))
-                self.collisions.add("/".join(names))
+                self.collisions.add(" + ".join(names))
         new = active - self._active
         self._active = active
         if new and self.bounce is None and step > self.hit_step:

@@ -53,11 +53,12 @@ def test_times_ratios_and_verdicts_agree_with_one_another(quick_run):
         for baseline in case["baselines"].values():
             if "speedup_median" in baseline and "seconds_median" in baseline:
                 assert baseline["speedup_median"] == pytest.approx(baseline["seconds_median"] / ours["seconds_median"])
-            if "logging_fraction_of_compute" in baseline:
-                assert 0 < baseline["logging_fraction_of_compute"]
         for target in case["targets"]:
             if "seconds_max" in target:
                 assert target["met"] == (ours["seconds_median"] <= target["seconds_max"]), name
+            if "fraction_max" in target:  # a difference of two timings: its sign is the machine's, not checked
+                fraction = case["baselines"][target["baseline"]]["logging_fraction_of_compute"]
+                assert target["met"] == (fraction < target["fraction_max"]), name
 
 
 def test_baselines_and_ratios_are_recorded(quick_run):

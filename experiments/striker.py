@@ -19,31 +19,18 @@ from rskills.logs.resume import RunDirectory
 from rskills.perception import MotionCapture
 from rskills.skill import LaunchState, LearningLoop, Policy, Striker, TrackedState, output_bounds
 from rskills.skill.composer import composer_striker
-from rskills.skill.state import CAMERA_RATE, GATES, MIN_FRAMES, ROBOT_TO_WORLD, tracker_factory
+from rskills.skill.state import ROBOT_TO_WORLD, tracker_factory
 
 SOURCES = ("launch", "ekf")
 """The choices of ``experiment.state_source``."""
 
 
 def state_source(cfg: DictConfig, seed: np.random.SeedSequence):
-    """The run's state source; the motion capture's noise streams derive from ``seed``.
-
-    Raises
-    ------
-    ValueError
-        For an unknown ``state_source`` or ``tracker_gate``, or a decision time too early for the tracker.
-    """
+    """The run's state source (the config validated by :mod:`experiments.validate`); the motion capture's noise
+    streams derive from ``seed``."""
     exp = cfg.experiment
-    if exp.state_source not in SOURCES:
-        raise ValueError(f"experiment.state_source must be one of {list(SOURCES)}, got {exp.state_source!r}")
     if exp.state_source == "launch":
         return LaunchState()
-    if exp.tracker_gate not in GATES:
-        raise ValueError(f"experiment.tracker_gate must be one of {list(GATES)}, got {exp.tracker_gate!r}")
-    earliest = (MIN_FRAMES - 1) / CAMERA_RATE
-    if not earliest - 1e-9 <= exp.decision_time < exp.t_hit_max:
-        raise ValueError(f"experiment.decision_time must be in [{earliest:.4f}, t_hit_max) s (the tracker needs "
-                         f"{MIN_FRAMES} frames at {CAMERA_RATE:g} Hz), got {exp.decision_time}")
     mocap = MotionCapture(robot_to_world=ROBOT_TO_WORLD, noise_std=exp.mocap_noise,
                           outlier_probability=exp.mocap_outlier_rate, dropout_probability=exp.mocap_dropout_rate)
     tracker = tracker_factory(tracker_settings(cfg.tracker), exp.tracker_gate, exp.mocap_noise)

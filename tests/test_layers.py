@@ -148,14 +148,16 @@ def test_importing_rskills_sim_imports_nothing_else_and_no_module_twice():
     assert result.stdout.strip() == "[]"
 
 
+CONFIG_MODULES = ("__init__.py", "schema.py", "validate.py", "run.py")
+"""The config layer and the entry point (its schemas, their validation, the Hydra main), not experiment runners."""
+
+
 def test_no_experiment_module_holds_a_loop_and_each_is_short():
     """Experiments read their config, build library objects and call them (docs/architecture.md)."""
-    for path in sorted((ROOT / "experiments").glob("*.py")):
-        if path.name in ("schema.py", "__init__.py"):
-            continue
+    runners = [p for p in sorted((ROOT / "experiments").glob("*.py")) if p.name not in CONFIG_MODULES]
+    assert {p.stem for p in runners} >= {"imitation", "learning", "striker", "tracking"}
+    for path in runners:
         tree = ast.parse(path.read_text())
         loops = [node.lineno for node in ast.walk(tree) if isinstance(node, ast.For | ast.While | ast.AsyncFor)]
-        if path.name != "run.py":  # run.py's start-up checks loop over the choices, not over trials
-            assert loops == [], f"{path.name} loops at lines {loops}"
-        limit = 145 if path.name == "run.py" else 80  # run.py: the Hydra entry point and its start-up checks
-        assert len(path.read_text().splitlines()) <= limit, path.name
+        assert loops == [], f"{path.name} loops at lines {loops}"
+        assert len(path.read_text().splitlines()) <= 80, path.name

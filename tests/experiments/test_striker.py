@@ -3,13 +3,14 @@
 import numpy as np
 import pytest
 from paths import run
+from rerun.chunk import RrdReader
 
 from rskills.sim import Simulator
 from rskills.sim import test_set as fixed_test_set
 from rskills.skill import strike
 
 SHORT = ("experiment=play", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
-         "logging.progress=false")
+         "experiment.record_trials=1", "experiment.record_every=1", "logging.progress=false")
 
 
 @pytest.fixture(scope="module")
@@ -41,7 +42,7 @@ def test_an_unplannable_goal_is_an_infeasible_outcome_not_a_crash(sim, change, r
 
 @pytest.mark.slow
 def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
-    first = run(tmp_path / "a", *SHORT)
+    first = run(tmp_path / "a", *SHORT, "logging.rerun=file")
     epochs = [m.values for m in first.read("/epoch")]
     assert [e["epoch"] for e in epochs] == [0, 1, 2]
     assert "train_success_rate" not in epochs[0] and "train_success_rate" in epochs[1]
@@ -62,8 +63,13 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     assert epochs[-1]["test_return_rate"] <= epochs[-1]["test_success_rate"]
     train_successes = sum(int(r.outcome["success"]) for r in trials if not r.outcome["test"])
     assert len(first.read("/learner/sample")) == 5 + train_successes == epochs[-1]["samples"]
-    # play records every trial's trajectories at the full rate
+    # asked to (record_trials=1), play records every trial's trajectories, in the log and in the Rerun recording
     assert [r.index for r in first.read("/trial/outcome")] == [r.index for r in trials]
+    executed = first.read("/trial/executed")
+    assert len(executed) == sum(int(r.outcome["executed"]) for r in trials)
+    rows = sum(chunk.num_rows for chunk in RrdReader(tmp_path / "a" / "log.rrd").stream()
+               if chunk.entity_path == "/trajectories/trial/executed/sim/angle/j0")
+    assert rows == sum(len(r.t) for r in executed)
     second = run(tmp_path / "b", *SHORT)
 
     def outcomes(reader):
@@ -171,8 +177,3 @@ def test_spread_order_puts_the_centre_first_and_then_always_the_farthest_throw()
     spread, drawn = (np.min([np.linalg.norm(z[a] - z[b]) for a in idx for b in idx if a < b])
                      for idx in (order[:5], np.arange(5)))
     assert spread > drawn  # the five demonstrated throws lie farther apart than five as drawn
-
-
-def test_an_unknown_demonstration_selection_fails_at_start_up(tmp_path):
-    with pytest.raises(ValueError, match="demo_selection"):
-        run(tmp_path, *SHORT, "experiment.demo_selection=best")

@@ -199,7 +199,7 @@ def test_trial_is_recorded_and_replays_with_a_3d_scene(sim, throw, strike, tmp_p
     (trial,) = log.read("/trial/outcome")
     assert trial.outcome["success"] == out.success and trial.outcome["bounce"] == BOUNCE_CODES["table_far"]
     assert trial.outcome["cost"] == pytest.approx(out.cost)
-    paths = {chunk.entity_path for chunk in RrdReader(replay(path, tmp_path / "out.rrd", scene_boxes())).stream()}
+    paths = {chunk.entity_path for chunk in RrdReader(replay(path, tmp_path / "out.rrd", scene=scene_boxes())).stream()}
     assert {"/world/scene/table", "/world/scene/net", "/world/trial/ball", "/world/trial/paddle",
             "/world/trial/paddle/path", "/world/trial/arm"} <= paths, paths
     (arm_record,) = log.read("/trial/arm")

@@ -50,7 +50,8 @@ def save_path(run: str | Path, save: str | Path | None = None) -> Path:
     return Path(save) if "/" in str(save) or os.sep in str(save) else directory / save
 
 
-def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewer.DEFAULT_ADDRESS) -> Path | None:
+def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewer.DEFAULT_ADDRESS,
+           scene: dict | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
 
     Parameters
@@ -61,6 +62,9 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
         Write a ``.rrd`` file here instead of sending to a viewer.
     address : str
         ``"host:port"`` of the viewer (used without ``save``).
+    scene : dict, optional
+        Static boxes of the scene (:class:`~rskills.logs.rerun_view.RerunView`); ``python -m experiments.replay``
+        gives the table's and the net's.
 
     Returns
     -------
@@ -80,7 +84,7 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
         rec.save(save)
     else:
         viewer.spawn(rec, address)
-    view = RerunView(rec)
+    view = RerunView(rec, scene)
     records = [r for topic in log.topics() for r in log.read(topic)]
     for record in sorted(records, key=lambda r: r.time):
         view.log(record)
@@ -90,8 +94,8 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     return save
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Command-line entry point."""
+def main(argv: list[str] | None = None, scene: dict | None = None) -> int:
+    """Command-line entry point (``scene``: see :func:`replay`)."""
     parser = argparse.ArgumentParser(prog="python -m rskills.logs.replay", description=__doc__.splitlines()[0])
     parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
     parser.add_argument("--save", nargs="?", const="", default=None, metavar="OUT.rrd",
@@ -109,11 +113,11 @@ def main(argv: list[str] | None = None) -> int:
         save = save_path(args.run)
         print(f"no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no viewer window: writing {save} instead")
     try:
-        out = replay(args.run, save, args.addr)
+        out = replay(args.run, save, args.addr, scene)
     except viewer.ViewerUnavailable as error:
         save = save_path(args.run)
         print(f"no viewer ({error}): writing {save} instead")
-        out = replay(args.run, save)
+        out = replay(args.run, save, scene=scene)
     if out is not None:
         print(f"wrote {out}; open it with `{viewer.executable_hint()} {out}` on a machine with a display")
     else:

@@ -2,7 +2,7 @@
 
 During a trial it stores
 * the ball's state at ``t_hit``, and the paddle position from the forward kinematics of the *measured* joints at
-  ``t_hit`` (``mj_kinematics`` on a scratch ``MjData``; reference-values §3);
+  ``t_hit`` (``mj_kinematics`` on a scratch ``MjData``; docs/reference-values.md §3);
 * whether the paddle touched the ball (a ball–paddle contact seen at any time before the next bounce);
 * the next bounce after ``t_hit``: the first contact of the ball with the table, the net or the floor that
   *begins* after ``t_hit`` (contacts with the arm are not bounces), where it was and the ball's velocity then.
@@ -23,8 +23,9 @@ import numpy as np
 
 from rskills.learning import saturating_cost
 from rskills.sim import world
-from rskills.sim.control import FAR_AWAY
-from rskills.sim.robots import BIOROB, RobotSpec
+from rskills.sim.index import WorldIndex
+from rskills.sim.robots import BIOROB
+from rskills.sim.spec import RobotSpec
 
 COST_WIDTH = 0.2
 """``a`` of eq. 8 [m] (thesis code)."""
@@ -70,7 +71,7 @@ class TrialOutcome:
         The planned swing collides (not executed), or the arm touched the table, net, floor or itself while
         executing.
     collisions : tuple of str
-        The colliding geom pairs, ``"geom1/geom2"``.
+        The colliding geom pairs, ``"geom1 + geom2"`` (e.g. ``"arm/link1 + arm/paddle"``).
     infeasible : str or None
         Why the swing was not executed, or None.
     returned : bool
@@ -138,19 +139,17 @@ class Referee:
     def __init__(self, model: mujoco.MjModel, robot: RobotSpec = BIOROB):
         self.model = model
         self._data = mujoco.MjData(model)
-        names = robot.names
-        self._qadr = np.array([model.joint(j).qposadr[0] for j in names.joints])
-        ball = int(model.joint("ball").qposadr[0])
-        self._ball_q, self._ball_v = ball, int(model.joint("ball").dofadr[0])
-        self._data.qpos[ball:ball + 3] = FAR_AWAY
-        self._data.qpos[ball + 3] = 1.0
-        self._site = model.site("paddle_centre").id
-        self._chain = [model.body(b).id for b in names.bodies]
-        self._ball = model.geom("ball").id
-        self._paddle = model.geom("paddle").id
-        self._surfaces = {model.geom(g).id: g for g in ("table", "net", "floor")}
+        ix = WorldIndex.of(model, robot)
+        self._qadr = ix.qadr
+        self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
+        ix.park_ball(self._data)
+        self._site = ix.paddle_site
+        self._chain = ix.chain.tolist()
+        self._ball = ix.ball_geom
+        self._paddle = ix.paddle_geom
+        self._surfaces = dict(ix.surfaces)
         self._arm = np.zeros(model.ngeom, dtype=bool)
-        self._arm[[model.geom(g).id for g in names.geoms]] = True
+        self._arm[ix.arm_geoms] = True
         self.start(np.inf)
 
     def arm_points(self, qs) -> np.ndarray:
@@ -195,7 +194,7 @@ class Referee:
                     active.add(other)
             elif self._arm[g1] or self._arm[g2]:
                 names = sorted((self.model.geom(g1).name, self.model.geom(g2).name))
-                self.collisions.add("/".join(names))
+                self.collisions.add(" + ".join(names))
         new = active - self._active
         self._active = active
         if new and self.bounce is None and step > self.hit_step:

@@ -10,9 +10,9 @@ import pytest
 from paths import ROOT, compose
 
 import experiments.run
-from experiments.checkpoint import RunDirectory
 from experiments.run import run_experiment
 from rskills.logs import LogReader
+from rskills.logs.resume import RunDirectory
 
 LONG = ("experiment=lambda_sweep", "experiment.samples=100000", "logging.progress=false")
 """A run of minutes (killed after seconds)."""

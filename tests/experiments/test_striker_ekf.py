@@ -76,6 +76,7 @@ def test_the_ekf_state_is_the_launch_runs_test_throw_a_decision_time_later(ekf_r
         assert np.linalg.norm(moved - launch_velocity * b.outcome["decision_time"]) < 0.06  # gravity, drag
 
 
+@pytest.mark.slow
 def test_an_interrupted_ekf_run_resumes_to_the_same_records(ekf_run, tmp_path, monkeypatch):
     from test_striker_resume import Interrupted, content, interrupt_after
 

@@ -123,6 +123,7 @@ GOALS = st.tuples(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(goal=GOALS)
 def test_goals_inside_on_and_beyond_the_limits_give_a_solution_or_the_named_infeasibility(goal):
@@ -147,6 +148,7 @@ def _ulp(limits: Limits, direction: float) -> Limits:
                     for pair in (limits.position, limits.velocity, limits.acceleration, limits.jerk)))
 
 
+@pytest.mark.slow
 @settings(max_examples=15, deadline=None)
 @given(goal=GOALS)
 def test_one_ulp_on_the_limits_or_the_rows_or_1e12_on_the_demonstration_changes_no_outcome(goal):

@@ -8,9 +8,10 @@ import pytest
 from rskills.primitives import Trajectory
 from rskills.sim import HOME, Q_MAX, Q_MIN, VELOCITY_LIMIT, Simulator
 from rskills.sim import test_set as throws
-from rskills.sim.control import ArmController, SwingRefused, check_swing
+from rskills.sim.control import ArmController
 from rskills.sim.referee import BOUNCE_CODES, NOT_EXECUTED_COST, TrialOutcome
 from rskills.sim.scripted import Kinematics, scripted_swing
+from rskills.sim.swing_check import SwingRefused, check_swing
 from rskills.sim.trial import run_trial
 from rskills.sim.world import NET_Y
 
@@ -114,7 +115,7 @@ def test_collision_checker_finds_self_collision_like_mj_forward(sim):
 
     folded = np.array([1.46, -1.31, -1.88, 0.06, -1.53, 1.25])  # paddle on link1 (test_simulator.py)
     checker = CollisionChecker(sim.model)
-    assert ("link1", "paddle") in {tuple(sorted(h[:2])) for h in checker.pose(folded)}
+    assert ("arm/link1", "arm/paddle") in {tuple(sorted(h[:2])) for h in checker.pose(folded)}
     sim.reset(q=folded)
     assert {frozenset((c.geom1, c.geom2)) for c in sim.arm_collisions()} == \
         {frozenset(h[:2]) for h in checker.pose(folded)}
@@ -179,6 +180,7 @@ def test_trial_is_recorded_and_replays_with_a_3d_scene(sim, throw, strike, tmp_p
 
     from rskills.logs import LogReader, Recorder
     from rskills.logs.replay import replay
+    from rskills.sim.world import scene_boxes
 
     path = tmp_path / "log.mcap"
     with Recorder(path, experiment="unit", config={}, seed=0) as rec:
@@ -197,7 +199,7 @@ def test_trial_is_recorded_and_replays_with_a_3d_scene(sim, throw, strike, tmp_p
     (trial,) = log.read("/trial/outcome")
     assert trial.outcome["success"] == out.success and trial.outcome["bounce"] == BOUNCE_CODES["table_far"]
     assert trial.outcome["cost"] == pytest.approx(out.cost)
-    paths = {chunk.entity_path for chunk in RrdReader(replay(path, tmp_path / "out.rrd")).stream()}
+    paths = {chunk.entity_path for chunk in RrdReader(replay(path, tmp_path / "out.rrd", scene=scene_boxes())).stream()}
     assert {"/world/scene/table", "/world/scene/net", "/world/trial/ball", "/world/trial/paddle",
             "/world/trial/paddle/path", "/world/trial/arm"} <= paths, paths
     (arm_record,) = log.read("/trial/arm")

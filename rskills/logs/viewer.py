@@ -154,7 +154,15 @@ def stop(process: subprocess.Popen, timeout: float = 10.0) -> None:
                 os.killpg(process.pid, signal.SIGTERM)
             else:
                 process.terminate()
+    deadline = time.monotonic() + timeout
     process.wait(timeout=timeout)
+    # The wrapper can exit before the binary it runs: wait until no process of its session is left.
+    while os.name == "posix" and time.monotonic() < deadline:
+        try:
+            os.killpg(process.pid, 0)
+        except (ProcessLookupError, PermissionError):
+            return
+        time.sleep(0.05)
 
 
 def spawn(recording, address: str = DEFAULT_ADDRESS) -> None:

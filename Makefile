@@ -31,8 +31,8 @@ SAVE ?=
 # Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
 RERUN_ADDR ?= 127.0.0.1:9876
 
-.PHONY: test figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots thumbnails bench clean-results \
-	venv lint
+.PHONY: test test-fast figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots thumbnails bench \
+	clean-results venv lint
 
 venv: $(DEV)
 
@@ -48,6 +48,10 @@ $(BENCH): $(DEV)
 
 test: $(DEV)
 	$(PY) -m pytest -q
+
+# The tests not marked slow (pytest -m "not slow"): under a minute.
+test-fast: $(DEV)
+	$(PY) -m pytest -q -m "not slow"
 
 lint: $(DEV)
 	$(PY) -m ruff check rskills experiments tests

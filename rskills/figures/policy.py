@@ -2,9 +2,10 @@
 variating one of the input state dimensions and plotting the resulting policy for the joint positions in cartesian
 space by computing the forward kinematics").
 
-The final CrKR policy of a striker run is rebuilt from its log: the config's learner fitted on the
-``experiment.demonstrations`` first ``/learner/sample`` records and given the others in order by ``add``, the same
-calls the run made (and a resumed run makes, :mod:`experiments.checkpoint`), so it is the run's last policy. One
+The final CrKR policy of a striker run is rebuilt from its log: the config's policy
+(:meth:`rskills.skill.policy.Policy.crkr`, on the run's output bounds) fitted on the ``experiment.demonstrations``
+first ``/learner/sample`` records and given the others in order, the same calls the run made (and a resumed run
+makes), so it is the run's last policy. One
 launch-state dimension at a time (:data:`SWEPT`: x, ẋ, ż; ``y`` is fixed by the thrower and ``ẏ`` matters less) is
 swept across the thrower's box with the others at its centre. For each state the policy's mean joint goal (clipped
 to the output bounds, as a test trial plays it) is put through the arm's forward kinematics: the paddle centre at
@@ -18,13 +19,14 @@ from __future__ import annotations
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
-from omegaconf import OmegaConf
 
-from rskills.figures.scene import Scene
+from rskills.figures.scene import Scene, robot_from_config
 from rskills.logs import LogReader
 from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+from rskills.skill.policy import Policy
+from rskills.skill.strike import output_bounds
 
 SWEPT = ((0, "launch x [m]"), (3, "launch ẋ [m/s]"), (5, "launch ż [m/s]"))
 """Launch-state dimensions swept, one panel column each."""
@@ -45,24 +47,23 @@ def final_policy(reader: LogReader):
     ValueError
         If the log is not a striker run's or holds fewer samples than its demonstrations.
     """
-    from experiments.schema import robot_spec
-    from experiments.striker import make_learner, output_bounds  # the run's own construction (issue 11: skill/)
-
-    cfg = OmegaConf.create(reader.config())
-    if cfg.get("experiment", {}).get("kind") != "striker":
-        raise ValueError(f"{reader.path}: not a striker run (experiment.kind is "
-                         f"{cfg.get('experiment', {}).get('kind')!r})")
+    config = reader.config()
+    exp, learner = config.get("experiment", {}), config.get("learner", {})
+    if exp.get("kind") != "striker":
+        raise ValueError(f"{reader.path}: not a striker run (experiment.kind is {exp.get('kind')!r})")
     samples = reader.read("/learner/sample")
-    fitted = int(cfg.experiment.demonstrations)
+    fitted = int(exp["demonstrations"])
     if len(samples) < fitted:
         raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
-    robot = robot_spec(cfg.robot)
-    learner = make_learner(cfg, robot)
-    learner.fit(np.array([s.state for s in samples[:fitted]]), np.array([s.goal for s in samples[:fitted]]),
-                np.array([s.cost for s in samples[:fitted]]))
+    decision_time = exp["decision_time"] if exp["state_source"] == "ekf" else 0.0
+    bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time, robot_from_config(config))
+    policy = Policy.crkr(bounds, kernel=exp["kernel"], lam=learner["lam"], variance=learner["variance"],
+                         sparsification=learner["sparsification"], budget=learner["budget"])
+    policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
+               [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
-        learner.add(s.state, s.goal, s.cost)
-    return learner, output_bounds(cfg.experiment, robot)
+        policy.learn(s.state, s.goal, s.cost)
+    return policy.learner, bounds
 
 
 def sweep_states(dim: int, n: int = POINTS) -> np.ndarray:

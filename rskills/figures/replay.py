@@ -25,6 +25,7 @@ from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
 from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
 from rskills.logs import LogReader
 from rskills.logs.rerun_view import RerunView, Solids
+from rskills.sim import world
 
 CAMERA_FPS = 30.0
 """Camera frames per second of simulated time."""
@@ -35,16 +36,16 @@ CAMERA_TRIALS = 6
 
 
 def arm_solids(scene: Scene):
-    """``arm(q)``: the capsules and cylinders of the arm's MJCF geoms (bodies ``scene.robot.names.bodies`` and the
-    hand's) at joints ``q`` (K, 6) [rad]. Other geom types (the Jaco's meshes) are not drawn."""
+    """``arm(q)``: the capsules and cylinders of the arm's MJCF geoms (its chain of bodies, ``robot.names.bodies``,
+    and their descendants) at joints ``q`` (K, 6) [rad]. Other geom types (the Jaco's meshes) are not drawn."""
     model = scene.model
-    bodies = {model.body(name).id for name in scene.robot.names.bodies}
-    arm_root = model.body(scene.robot.names.bodies[0]).id
+    chain = {int(b) for b in scene.index.chain}
+    bodies = set(chain)
     for b in range(model.nbody):  # the chain's descendants too (the hand, the paddle)
         parent = b
-        while parent not in (0, arm_root) and parent not in bodies:
+        while parent != 0 and parent not in chain:
             parent = int(model.body_parentid[parent])
-        if parent in bodies:
+        if parent in chain:
             bodies.add(b)
     kinds = {int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule", int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder"}
     geoms = {kind: [g for g in range(model.ngeom) if int(model.geom_type[g]) == code
@@ -111,10 +112,15 @@ def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS) -> dict:
     return {"arm": arm_solids(scene), "extra": camera_stream(scene, trials) if trials else None}
 
 
+def table_and_net() -> dict:
+    """The scene boxes a table-tennis replay draws (:func:`rskills.sim.world.scene_boxes`)."""
+    return world.scene_boxes()
+
+
 def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS) -> Path | None:
     """Replay ``run`` (directory or ``.mcap``) into the ``.rrd`` file ``save`` (a viewer if None) with the arm's
     solids and the camera stream when it is a striker run."""
-    return log_replay.replay(run, save, **options(run, camera_trials_n))
+    return log_replay.replay(run, save, scene=table_and_net(), **options(run, camera_trials_n))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -122,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS)
     args, rest = parser.parse_known_args(sys.argv[1:] if argv is None else argv)
     try:
-        return log_replay.main(rest, lambda run: options(run, args.camera_trials),
+        return log_replay.main(rest, table_and_net(), lambda run: options(run, args.camera_trials),
                                prog="python -m rskills.figures replay [--camera-trials N]")
     except RenderError as error:
         print(f"error: {error}", file=sys.stderr)

@@ -1,8 +1,8 @@
 """A striker run's world drawn by MuJoCo offscreen, posed by logged joints and ball (no simulation).
 
 The world is rebuilt from the log's resolved config (``robot.name`` and its limit overrides →
-:func:`rskills.sim.world.compile_world`, the MJCF the run used), each frame is a pose: the arm's joints and the ball's
-centre as logged, then ``mj_forward`` (kinematics only; nothing is stepped). Rendering needs an OpenGL context
+:func:`rskills.sim.entities.compile_world`, the MJCF the run used), each frame is a pose: the arm's joints and the
+ball's centre as logged, then ``mj_forward`` (kinematics only; nothing is stepped). Rendering needs an OpenGL context
 without a display: ``MUJOCO_GL=egl`` (Mesa's EGL on a CPU) or ``osmesa``; :func:`renderer` says what to install if
 it cannot make one.
 """
@@ -16,10 +16,10 @@ import mujoco
 import numpy as np
 
 from rskills.sim import world
+from rskills.sim.entities import compile_world
+from rskills.sim.index import WorldIndex, arm_element
 from rskills.sim.robots import RobotSpec, get_robot
 
-BALL_JOINT = "ball"
-"""The ball's free joint in the fast path's flat-named world (:func:`rskills.sim.world.world_xml`)."""
 PATH_RGBA = (1.0, 0.55, 0.1, 1.0)
 """The ball's logged path up to the frame's time (orange)."""
 FUTURE_RGBA = (1.0, 0.55, 0.1, 0.25)
@@ -84,11 +84,10 @@ class Scene:
 
     def __init__(self, robot: RobotSpec) -> None:
         self.robot = robot
-        self.model = world.compile_world(robot)
+        self.model = compile_world(robot)
         self.data = mujoco.MjData(self.model)
-        self._qadr = np.array([self.model.joint(n).qposadr[0] for n in robot.names.joints])
-        self._dofs = np.array([self.model.joint(n).dofadr[0] for n in robot.names.joints])
-        self._ball = int(self.model.joint(BALL_JOINT).qposadr[0])
+        self.index = WorldIndex.of(self.model, robot)
+        self._qadr, self._dofs, self._ball = self.index.qadr, self.index.vadr, self.index.ball_qadr
 
     @classmethod
     def from_config(cls, config: dict) -> Scene:
@@ -105,13 +104,13 @@ class Scene:
         mujoco.mj_forward(self.model, d)
 
     def site(self, name: str) -> np.ndarray:
-        """A site's position (3,) [m] in the current pose (e.g. ``"paddle_centre"``)."""
-        return self.data.site(name).xpos.copy()
+        """An arm site's position (3,) [m] in the current pose (e.g. ``"paddle_centre"``)."""
+        return self.data.site(arm_element(name)).xpos.copy()
 
     def site_jacobian(self, name: str) -> np.ndarray:
-        """∂(site position)/∂q (3, 6) [m/rad] of the arm's joints in the current pose."""
+        """∂(an arm site's position)/∂q (3, 6) [m/rad] of the arm's joints in the current pose."""
         jacp = np.zeros((3, self.model.nv))
-        mujoco.mj_jacSite(self.model, self.data, jacp, None, self.model.site(name).id)
+        mujoco.mj_jacSite(self.model, self.data, jacp, None, self.model.site(arm_element(name)).id)
         return jacp[:, self._dofs]
 
 

@@ -52,7 +52,8 @@ def save_path(run: str | Path, save: str | Path | None = None) -> Path:
 
 
 def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewer.DEFAULT_ADDRESS,
-           arm: ArmSolids | None = None, extra: Callable[[RerunView, LogReader], None] | None = None) -> Path | None:
+           scene: dict | None = None, arm: ArmSolids | None = None,
+           extra: Callable[[RerunView, LogReader], None] | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
 
     A run with ``/trials`` gets the trial timelines (:class:`~rskills.logs.rerun_view.TrialClock`).
@@ -65,6 +66,9 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
         Write a ``.rrd`` file here instead of sending to a viewer.
     address : str
         ``"host:port"`` of the viewer (used without ``save``).
+    scene : dict, optional
+        Static boxes of the scene (:class:`~rskills.logs.rerun_view.RerunView`); ``python -m experiments.replay``
+        gives the table's and the net's.
     arm : ArmSolids, optional
         Draws the arm from its executed joints (the caller knows its geometry; e.g. :mod:`rskills.figures.replay`).
     extra : callable, optional
@@ -89,7 +93,7 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     else:
         viewer.spawn(rec, address)
     clock = TrialClock.from_trials(log.trials()) if "/trials" in log.topics() else None
-    view = RerunView(rec, clock=clock, arm=arm)
+    view = RerunView(rec, scene, clock=clock, arm=arm)
     records = [r for topic in log.topics() for r in log.read(topic)]
     for record in sorted(records, key=lambda r: r.time):
         view.log(record)
@@ -101,10 +105,10 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     return save
 
 
-def main(argv: list[str] | None = None, options: Callable[[str], dict] | None = None,
+def main(argv: list[str] | None = None, scene: dict | None = None, options: Callable[[str], dict] | None = None,
          prog: str = "python -m rskills.logs.replay") -> int:
-    """Command-line entry point; ``options(run)`` gives :func:`replay` its ``arm`` and ``extra`` (a caller that knows
-    the run's MJCF: ``python -m rskills.figures replay``)."""
+    """Command-line entry point (``scene``: see :func:`replay`); ``options(run)`` gives :func:`replay` its ``arm``
+    and ``extra`` (a caller that knows the run's MJCF: ``python -m rskills.figures replay``)."""
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
     parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
     parser.add_argument("--save", nargs="?", const="", default=None, metavar="OUT.rrd",
@@ -123,11 +127,11 @@ def main(argv: list[str] | None = None, options: Callable[[str], dict] | None = 
         print(f"no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no viewer window: writing {save} instead")
     more = options(args.run) if options is not None else {}
     try:
-        out = replay(args.run, save, args.addr, **more)
+        out = replay(args.run, save, args.addr, scene, **more)
     except viewer.ViewerUnavailable as error:
         save = save_path(args.run)
         print(f"no viewer ({error}): writing {save} instead")
-        out = replay(args.run, save, **more)
+        out = replay(args.run, save, scene=scene, **more)
     if out is not None:
         print(f"wrote {out}; open it with `{viewer.executable_hint()} {out}` on a machine with a display")
     else:

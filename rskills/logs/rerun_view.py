@@ -19,8 +19,8 @@ its first component if that equals the root, so ``/trials`` logs under ``trials/
   ``world/<topic>`` — ``rr.Points3D`` per sample on timeline ``time`` = record time + ``t``, and
   ``world/<topic>/path`` — ``rr.LineStrips3D`` of the whole track at the record time
 - scene: once the records include ball data (truth, or a 3D track) and an executed trajectory of a 6-DOF arm
-  (a table-tennis trial) or motion-capture measurements (a tracked throw), the table and the net of
-  ``rskills.sim.world`` as static ``rr.Boxes3D`` at ``world/scene/{table,net}``
+  (a table-tennis trial) or motion-capture measurements (a tracked throw), the caller's scene boxes (the table and
+  the net of ``rskills.sim.world.scene_boxes()``) as static ``rr.Boxes3D`` at ``world/scene/<name>``
 
 Timeline ``time`` is a duration in seconds of simulated time. Given a :class:`TrialClock` (the replay builds one
 from ``/trials``), every record of a trial also gets timelines ``trial`` (sequence: its index) and ``throw_time``
@@ -144,21 +144,6 @@ ArmSolids = Callable[[np.ndarray], list[Solids]]
 """``arm(q)``: the arm's solids at joints ``q`` (K, D) [rad]."""
 
 
-def scene_boxes() -> dict[str, tuple[np.ndarray, np.ndarray]]:
-    """Centres and half-sizes [m] of the table top and the net, from ``rskills.sim.world`` (imported here:
-    only a table-tennis log needs it)."""
-    from rskills.sim import world
-
-    top = world.TABLE_HEIGHT
-    return {
-        "table": (np.array([world.TABLE_CENTRE_X, world.TABLE_CENTRE_Y, top - world.TABLE_THICKNESS / 2]),
-                  np.array([world.TABLE_WIDTH / 2, world.TABLE_LENGTH / 2, world.TABLE_THICKNESS / 2])),
-        "net": (np.array([world.TABLE_CENTRE_X, world.NET_Y, top + world.NET_HEIGHT / 2]),
-                np.array([world.TABLE_WIDTH / 2 + world.NET_OVERHANG, world.NET_THICKNESS / 2,
-                          world.NET_HEIGHT / 2])),
-    }
-
-
 def child(path: str, *names: str) -> str:
     """``path/name/...`` with each new name escaped as one entity-path component."""
     return "/".join([path, *(rr.escape_entity_path_part(str(n)) for n in names)]).lstrip("/")
@@ -198,15 +183,19 @@ class RerunView:
     ----------
     recording : rr.RecordingStream
         Where to log.
+    scene : dict of str → (centre (3,), half-size (3,)), optional
+        Static boxes [m] drawn with a table-tennis log (the table and the net: ``rskills.sim.world.scene_boxes()``,
+        given by the caller, as the logs do not depend on the simulator); none by default.
     clock : TrialClock, optional
         The run's trials (module docstring); without it every record is on ``time`` only (the live view).
     arm : ArmSolids, optional
         Draws the arm as solids from each executed 6-DOF trajectory (thinned to :data:`SOLID_RATE`).
     """
 
-    def __init__(self, recording: rr.RecordingStream, clock: TrialClock | None = None,
+    def __init__(self, recording: rr.RecordingStream, scene: dict | None = None, clock: TrialClock | None = None,
                  arm: ArmSolids | None = None) -> None:
         self.recording = recording
+        self.scene = dict(scene or {})
         self.clock = clock
         self.arm = arm
         self.trajectory_bases: list[str] = []
@@ -330,7 +319,7 @@ class RerunView:
         if self.scene_logged or not (table_tennis and self.types & {"ball_truth", "track"}):
             return
         self.scene_logged = True
-        for name, (centre, half) in scene_boxes().items():
+        for name, (centre, half) in self.scene.items():
             self.recording.log(child("world", "scene", name), rr.Boxes3D(
                 centers=[centre], half_sizes=[half], colors=[COLORS[name]], fill_mode="solid"), static=True)
 
@@ -497,7 +486,7 @@ class RerunView:
         spatial: list = []
         if self.types & {"ball_truth", "measurement", "estimate", "track", "solids"}:
             eye = rrb.EyeControls3D(position=EYE[0], look_target=EYE[1], eye_up=(0.0, 0.0, 1.0)) \
-                if self.scene_logged else None
+                if self.scene_logged and self.scene else None
             # the ball's points up to the cursor (a trial's, when the run has trials), not only the latest
             start = rrb.TimeRangeBoundary.infinite() if self.clock is None \
                 else rrb.TimeRangeBoundary.cursor_relative(seconds=-SWING_WINDOW)

@@ -12,11 +12,14 @@ import sys
 import pytest
 from paths import CONF, EXPERIMENTS
 
-from experiments import decision, schema, striker, tracking
+from experiments import schema, striker
 from experiments.validate import ConfigError, validate
 from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES
 from rskills.logs.recorder import COMPRESSIONS
+from rskills.skill.demonstrations import SELECTIONS
+from rskills.skill.policy import KERNELS
+from rskills.skill.state import GATES
 
 BAD = [  # (overrides, the key the message must name)
     (["experiment=fig4", "learner.lam=-1"], "learner.lam"),  # unused by fig4, still checked
@@ -145,10 +148,11 @@ def test_every_shipped_experiment_is_valid(compose_config, experiment):
 
 
 def test_the_choices_are_the_runners_and_the_librarys():
-    assert tuple(schema.Kernel) == striker.KERNELS
-    assert tuple(schema.DemoSelection) == striker.DEMO_SELECTIONS
-    assert tuple(schema.StateSource) == decision.SOURCES
-    assert tuple(schema.Gate) == tuple(tracking.GATES)
+    assert tuple(schema.Kernel) == KERNELS
+    assert tuple(schema.DemoSelection) == SELECTIONS
+    assert tuple(schema.StateSource) == striker.SOURCES
+    assert tuple(schema.Gate) == tuple(GATES)
+    assert tuple(schema.Backend) == ("fast", "composer")
     assert tuple(schema.Variance) == VARIANCES
     assert tuple(schema.Sparsification) == ("none", *SCHEMES)
     assert tuple(schema.StudyScheme) == ("full", *SCHEMES)

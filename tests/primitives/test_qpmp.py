@@ -44,6 +44,7 @@ def test_position_limits_hold_where_the_unconstrained_qp_leaves_them(qpmp):
     assert sol.rounds[0] >= 1 and sol.methods == (Method.LAZY,)
 
 
+@pytest.mark.slow
 def test_lazy_constraints_equal_the_full_qp():
     demo6 = differentiate(DEMO.t, np.hstack([DEMO.q + 0.1 * k for k in range(3)]))
     limits = Limits.symmetric(position=2.0, velocity=12.0, acceleration=300.0, jerk=1e4)
@@ -110,6 +111,7 @@ def test_bad_arguments_are_named(qpmp):
         qpmp.generate(0, 0, 1, 0, 1.0, limits=Limits(position=(1.0, -1.0)))
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(
     p0=st.floats(-1.5, 1.5), pf=st.floats(-1.5, 1.5), vf=st.floats(-12, 12), tf=st.sampled_from([0.5, 0.8, 1.0]),
@@ -138,6 +140,7 @@ def test_the_plan_cache_is_bounded():
 DEMO6 = differentiate(DEMO.t, DEMO.q * np.linspace(1.0, 1.2, 6) + np.linspace(-0.1, 0.1, 6))
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**31 - 1))
 def test_six_dof_limited_qpmp_never_breaks_its_constraints(seed):

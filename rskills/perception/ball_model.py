@@ -21,6 +21,15 @@ When a step takes the ball's centre down through the contact plane (table height
 table, the step is split at the contact: flight to the plane, ``v ← v ⊙ e`` with ``e = [0.73, 0.73, −0.92]``,
 flight for the rest of the step. (The thesis's code reflects the velocity and re-predicts the whole step,
 which bounces up to one step early.)
+
+Spin from the bounce (beyond the thesis)
+----------------------------------------
+A ball that arrives without spin leaves the table with topspin: friction at the contact point turns some of its
+tangential velocity into ``ω ∝ e_z × v``, and in the air that spin adds the Magnus acceleration
+``a_M = c_L ω × v``. The tracker does not see the spin, only its effect, so it carries the product
+``ℓ = c_L ω`` [1/s] (the *lift*), set at a bounce to ``ℓ = κ e_z × v_contact`` with ``κ`` =
+:attr:`Table.spin_lift` [1/m], and constant afterwards (the simulated ball's spin decays < 1 % in 0.5 s).
+``κ = 0`` is the thesis's model. The flight with lift is ``v̇ = −g e_z − k_D |v| v + ℓ × v``.
 """
 
 from __future__ import annotations
@@ -36,12 +45,13 @@ DRAG_COEFFICIENT = 0.47
 """C_w of a sphere (thesis code)."""
 AIR_DENSITY = 1.293
 """ρ [kg/m³] (thesis code)."""
-BALL_AREA = 0.0013
-"""Cross-section A [m²] of the ball (thesis code; π (0.02 m)² = 0.00126)."""
 BALL_MASS = 0.0027
 """m [kg] (ITTF)."""
 BALL_RADIUS = 0.02
 """[m] (ITTF: 40 mm diameter)."""
+BALL_AREA = math.pi * BALL_RADIUS**2
+"""Cross-section A = π r² [m²] of the ball, ≈ 0.00126 (the thesis code rounds it to 0.0013, which makes k_D 3 %
+too large); the simulator's ball has the same radius, C_d and ρ (``rskills.sim.world`` imports them from here)."""
 DT = 1.0 / 120.0
 """Model step [s]: one frame of the 120 FPS motion capture."""
 RESTITUTION = (0.73, 0.73, -0.92)
@@ -55,7 +65,13 @@ def drag_constant(c_w: float = DRAG_COEFFICIENT, rho: float = AIR_DENSITY, area:
 
 
 K_D = drag_constant()
-"""The thesis's drag constant, ≈ 0.1463 1/m."""
+"""The ball's drag constant, ≈ 0.1414 1/m (the simulator's; the thesis's rounded area gives 0.1463)."""
+K_D_THESIS = drag_constant(area=0.0013)
+"""The thesis code's drag constant, with its A = 0.0013 m², ≈ 0.1463 1/m."""
+
+
+Lift = tuple[float, float, float] | None
+"""The lift ``ℓ = c_L ω`` [1/s] of a spinning ball (``a_M = ℓ × v``); ``None`` for no spin."""
 
 
 @dataclass(frozen=True)
@@ -72,6 +88,9 @@ class Table:
         Velocity factors ``e`` of a bounce, ``v ← v ⊙ e`` (the z factor is negative).
     ball_radius : float
         The ball's centre touches the table at ``height + ball_radius`` [m].
+    spin_lift : float
+        κ [1/m]: a bounce gives the ball the lift ``ℓ = κ e_z × v`` (``v`` its velocity at the contact), the
+        Magnus effect of the topspin the contact's friction gives it (module docstring); 0 = the thesis's model.
     """
 
     height: float = 0.76
@@ -79,10 +98,13 @@ class Table:
     y_limits: tuple[float, float] = (-math.inf, math.inf)
     restitution: tuple[float, float, float] = RESTITUTION
     ball_radius: float = BALL_RADIUS
+    spin_lift: float = 0.0
 
     def __post_init__(self):
         if len(self.restitution) != 3 or not self.restitution[2] < 0:
             raise ValueError(f"restitution must be 3 factors with a negative z factor, got {self.restitution}")
+        if not math.isfinite(self.spin_lift):
+            raise ValueError(f"Table.spin_lift must be finite, got {self.spin_lift}")
         for name in ("x_limits", "y_limits"):
             low, high = getattr(self, name)
             if not low < high:
@@ -97,30 +119,51 @@ class Table:
         """Whether the point (x, y) [m] is above the table's top."""
         return self.x_limits[0] <= x <= self.x_limits[1] and self.y_limits[0] <= y <= self.y_limits[1]
 
+    def lift_after_bounce(self, velocity) -> Lift:
+        """The lift ``ℓ = κ e_z × v`` [1/s] that a bounce at velocity ``v`` (3,) [m/s] gives; ``None`` if κ = 0."""
+        if self.spin_lift == 0.0:
+            return None
+        return (-self.spin_lift * float(velocity[1]), self.spin_lift * float(velocity[0]), 0.0)
+
 
 # ------------------------------------------------------------------------------------------------- flight
 
-def _accel(vx: float, vy: float, vz: float, g: float, k_d: float) -> tuple[float, float, float]:
+def _accel(vx: float, vy: float, vz: float, g: float, k_d: float,
+           lift: Lift = None) -> tuple[float, float, float]:
     """Scalar kernel of :func:`acceleration` (the per-step code runs on floats: ~10× faster than numpy
     on 3-vectors)."""
     c = -k_d * math.sqrt(vx * vx + vy * vy + vz * vz)
-    return c * vx, c * vy, c * vz - g
+    if lift is None:
+        return c * vx, c * vy, c * vz - g
+    lx, ly, lz = lift
+    return c * vx + ly * vz - lz * vy, c * vy + lz * vx - lx * vz, c * vz - g + lx * vy - ly * vx
 
 
-def _drag_jac(vx: float, vy: float, vz: float, k_d: float) -> list[float]:
-    """Scalar kernel of :func:`drag_jacobian`: the 3×3 matrix row-major, 9 floats."""
+def _drag_jac(vx: float, vy: float, vz: float, k_d: float, lift: Lift = None) -> list[float]:
+    """Scalar kernel of :func:`drag_jacobian` (plus the lift's ``[ℓ]×``): the 3×3 matrix row-major, 9 floats."""
     speed = math.sqrt(vx * vx + vy * vy + vz * vz)
     if speed == 0.0:
-        return [0.0] * 9
-    c = -k_d / speed
-    d = -k_d * speed
-    return [d + c * vx * vx, c * vx * vy, c * vx * vz,
-            c * vy * vx, d + c * vy * vy, c * vy * vz,
-            c * vz * vx, c * vz * vy, d + c * vz * vz]
+        jac = [0.0] * 9
+    else:
+        c = -k_d / speed
+        d = -k_d * speed
+        jac = [d + c * vx * vx, c * vx * vy, c * vx * vz,
+               c * vy * vx, d + c * vy * vy, c * vy * vz,
+               c * vz * vx, c * vz * vy, d + c * vz * vz]
+    if lift is not None:
+        lx, ly, lz = lift
+        jac[1] -= lz
+        jac[2] += ly
+        jac[3] += lz
+        jac[5] -= lx
+        jac[6] -= ly
+        jac[7] += lx
+    return jac
 
 
-def acceleration(velocity: np.ndarray, g: float = GRAVITY, k_d: float = K_D) -> np.ndarray:
-    """``a(v) = −g e_z − k_D |v| v`` [m/s²], gravity and quadratic air drag (Section VIII process model).
+def acceleration(velocity: np.ndarray, g: float = GRAVITY, k_d: float = K_D, lift: Lift = None) -> np.ndarray:
+    """``a(v) = −g e_z − k_D |v| v (+ ℓ × v)`` [m/s²], gravity, quadratic air drag (Section VIII process model)
+    and the Magnus lift of a spinning ball.
 
     Parameters
     ----------
@@ -130,19 +173,22 @@ def acceleration(velocity: np.ndarray, g: float = GRAVITY, k_d: float = K_D) -> 
         Gravity [m/s²], along −z.
     k_d : float
         Drag constant k_D [1/m].
+    lift : tuple of 3 floats or None
+        ``ℓ = c_L ω`` [1/s] (module docstring); ``None``: no spin.
     """
     vx, vy, vz = np.asarray(velocity, dtype=float).tolist()
-    return np.array(_accel(vx, vy, vz, g, k_d))
+    return np.array(_accel(vx, vy, vz, g, k_d, lift))
 
 
-def drag_jacobian(velocity: np.ndarray, k_d: float = K_D) -> np.ndarray:
-    """``∂a/∂v = −k_D (|v| I + v vᵀ / |v|)``, shape (3, 3) [1/s]; zero at ``v = 0`` (its limit).
+def drag_jacobian(velocity: np.ndarray, k_d: float = K_D, lift: Lift = None) -> np.ndarray:
+    """``∂a/∂v = −k_D (|v| I + v vᵀ / |v|) (+ [ℓ]×)``, shape (3, 3) [1/s]; the drag part is zero at ``v = 0`` (its
+    limit).
 
     The thesis's code differentiates with the *positions* in place of the velocities; this is the correct
     derivative of ``−k_D |v| v_i`` with respect to ``v_j``.
     """
     vx, vy, vz = np.asarray(velocity, dtype=float).tolist()
-    return np.array(_drag_jac(vx, vy, vz, k_d)).reshape(3, 3)
+    return np.array(_drag_jac(vx, vy, vz, k_d, lift)).reshape(3, 3)
 
 
 def _check_state(state) -> np.ndarray:
@@ -152,7 +198,7 @@ def _check_state(state) -> np.ndarray:
     return x
 
 
-def derivative(state: np.ndarray, g: float = GRAVITY, k_d: float = K_D) -> np.ndarray:
+def derivative(state: np.ndarray, g: float = GRAVITY, k_d: float = K_D, lift: Lift = None) -> np.ndarray:
     """Time derivative of the state, ``[v, a(v)]`` (and ``ȧ = (∂a/∂v) a`` for a 9-D state).
 
     Parameters
@@ -161,16 +207,18 @@ def derivative(state: np.ndarray, g: float = GRAVITY, k_d: float = K_D) -> np.nd
         ``[p, v]`` or the thesis's ``[p, v, a]`` [m, m/s, m/s²].
     g, k_d : float
         Gravity [m/s²] and drag constant [1/m].
+    lift : tuple of 3 floats or None
+        ``ℓ`` [1/s] of a spinning ball (module docstring).
 
     Returns
     -------
     ndarray, shape of ``state``
     """
     x = _check_state(state)
-    a = acceleration(x[3:6], g, k_d)
+    a = acceleration(x[3:6], g, k_d, lift)
     if x.size == 6:
         return np.concatenate([x[3:6], a])
-    return np.concatenate([x[3:6], a, drag_jacobian(x[3:6], k_d) @ a])
+    return np.concatenate([x[3:6], a, drag_jacobian(x[3:6], k_d, lift) @ a])
 
 
 SCHEMES = ("midpoint", "thesis")
@@ -180,7 +228,7 @@ evaluates the acceleration at the explicit midpoint velocity (second order; ≈ 
 
 
 def flight_step(state: np.ndarray, dt: float, g: float = GRAVITY, k_d: float = K_D,
-                scheme: str = "midpoint") -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                scheme: str = "midpoint", lift: Lift = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One step of the 6-D state in free flight, its Jacobian and its rate (the kernel of :func:`step`).
 
     ``"thesis"``: ``a = a(v)``, ``v' = v + a dt``, ``p' = p + v' dt``.
@@ -195,6 +243,8 @@ def flight_step(state: np.ndarray, dt: float, g: float = GRAVITY, k_d: float = K
     g, k_d : float
         Gravity [m/s²] and drag constant [1/m].
     scheme : {"midpoint", "thesis"}
+    lift : tuple of 3 floats or None
+        ``ℓ`` [1/s] of a spinning ball (module docstring), constant over the step.
 
     Returns
     -------
@@ -205,8 +255,8 @@ def flight_step(state: np.ndarray, dt: float, g: float = GRAVITY, k_d: float = K
         ``∂ next_state / ∂ dt``.
     """
     px, py, pz, vx, vy, vz = state.tolist()
-    a0 = _accel(vx, vy, vz, g, k_d)
-    m0 = _drag_jac(vx, vy, vz, k_d)  # ∂a/∂v at v
+    a0 = _accel(vx, vy, vz, g, k_d, lift)
+    m0 = _drag_jac(vx, vy, vz, k_d, lift)  # ∂a/∂v at v
     if scheme == "thesis":
         a, da, da_dt = a0, m0, (0.0, 0.0, 0.0)
         rate_p = [vx + 2.0 * dt * a0[0], vy + 2.0 * dt * a0[1], vz + 2.0 * dt * a0[2]]
@@ -215,8 +265,8 @@ def flight_step(state: np.ndarray, dt: float, g: float = GRAVITY, k_d: float = K
     elif scheme == "midpoint":
         h = 0.5 * dt
         mx, my, mz = vx + h * a0[0], vy + h * a0[1], vz + h * a0[2]
-        a = _accel(mx, my, mz, g, k_d)
-        mm = _drag_jac(mx, my, mz, k_d)  # ∂a/∂v at the midpoint velocity
+        a = _accel(mx, my, mz, g, k_d, lift)
+        mm = _drag_jac(mx, my, mz, k_d, lift)  # ∂a/∂v at the midpoint velocity
         # ∂a/∂v = M_mid (I + dt/2 M_0);  ∂a/∂dt = M_mid a0 / 2
         da = [mm[3 * i + j] + h * (mm[3 * i] * m0[j] + mm[3 * i + 1] * m0[3 + j] + mm[3 * i + 2] * m0[6 + j])
               for i in range(3) for j in range(3)]
@@ -304,14 +354,16 @@ def bounce(state: np.ndarray, table_height: float, restitution=RESTITUTION,
 
 
 def step_with_bounce(state: np.ndarray, dt: float, table: Table | None, g: float = GRAVITY,
-                     k_d: float = K_D, scheme: str = "midpoint") -> tuple[np.ndarray, np.ndarray, bool]:
+                     k_d: float = K_D, scheme: str = "midpoint", lift: Lift = None
+                     ) -> tuple[np.ndarray, np.ndarray, bool, Lift]:
     """One step of the 6-D state through at most one table bounce, and its Jacobian.
 
     A bounce happens when the step ends below the contact plane, lower than it started, and the contact
     point is over the table. The step is split at the contact time ``τ`` (the root of the flight step's
     height: Newton's method from the constant-acceleration root; ``τ = 0`` if the ball starts below the
-    plane). The Jacobian includes the
-    dependence of ``τ`` on the state (implicit function theorem), so it is the exact derivative of the map.
+    plane). The Jacobian includes the dependence of ``τ`` on the state (implicit function theorem), so it is the
+    exact derivative of the map for a given lift; the new lift's dependence on the contact velocity is left out
+    (the lift is a parameter of the flight, not a state).
 
     Parameters
     ----------
@@ -323,58 +375,63 @@ def step_with_bounce(state: np.ndarray, dt: float, table: Table | None, g: float
         The bounce surface; ``None`` for free flight.
     scheme : {"midpoint", "thesis"}
         Discretisation of the flight (:data:`SCHEMES`).
+    lift : tuple of 3 floats or None
+        The ball's lift ``ℓ`` [1/s] before the step (module docstring); ``None``: no spin.
 
     Returns
     -------
     next_state : ndarray, shape (6,)
     jacobian : ndarray, shape (6, 6)
     bounced : bool
+    lift : tuple of 3 floats or None
+        The lift after the step: ``table.lift_after_bounce`` of the contact velocity if it bounced, else ``lift``.
     """
-    nxt, jac, _ = flight_step(state, dt, g, k_d, scheme)
+    nxt, jac, _ = flight_step(state, dt, g, k_d, scheme, lift)
     if table is None:
-        return nxt, jac, False
+        return nxt, jac, False, lift
     zc = table.contact_height
     if not (nxt[2] < zc and nxt[2] < state[2]):
-        return nxt, jac, False
-    tau, contact, jac1 = _contact(state, dt, zc, g, k_d, scheme)
+        return nxt, jac, False, lift
+    tau, contact, jac1 = _contact(state, dt, zc, g, k_d, scheme, lift)
     if not table.covers(contact[0], contact[1]):
-        return nxt, jac, False
+        return nxt, jac, False, lift
     factors = np.concatenate([np.ones(3), np.asarray(table.restitution, dtype=float)])
     reflected = contact * factors
-    nxt, jac2, rate2 = flight_step(reflected, dt - tau, g, k_d, scheme)
+    lift = table.lift_after_bounce(contact[3:6])
+    nxt, jac2, rate2 = flight_step(reflected, dt - tau, g, k_d, scheme, lift)
     dtau = jac1[6]
     jac = (jac2 * factors) @ jac1[:6] - np.outer(rate2, dtau)
-    return nxt, jac, True
+    return nxt, jac, True, lift
 
 
 def _contact(state: np.ndarray, dt: float, zc: float, g: float, k_d: float,
-             scheme: str) -> tuple[float, np.ndarray, np.ndarray]:
+             scheme: str, lift: Lift) -> tuple[float, np.ndarray, np.ndarray]:
     """Time ``τ ∈ [0, dt]`` at which a step from ``state`` reaches height ``zc``, the state then, and the
     (7, 6) derivative of [that state, τ] with respect to ``state``."""
     c = state[2] - zc
     if c <= 0.0:
         return 0.0, state.copy(), np.vstack([np.eye(6), np.zeros((1, 6))])
-    az = acceleration(state[3:6], g, k_d)[2]
+    az = acceleration(state[3:6], g, k_d, lift)[2]
     b = state[5]
     disc = b * b - 4.0 * az * c
     tau = 2.0 * c / (-b + math.sqrt(disc)) if disc >= 0.0 and -b + math.sqrt(disc) > 0.0 else dt
     tau = min(max(tau, 0.0), dt)
     for _ in range(8):  # Newton on the scheme's height (exact for "thesis" after the first)
-        contact, jac, rate = flight_step(state, tau, g, k_d, scheme)
+        contact, jac, rate = flight_step(state, tau, g, k_d, scheme, lift)
         if rate[2] >= 0.0:
             break
         delta = (contact[2] - zc) / rate[2]
         tau = min(max(tau - delta, 0.0), dt)
         if abs(delta) < 1e-15:
             break
-    contact, jac, rate = flight_step(state, tau, g, k_d, scheme)
+    contact, jac, rate = flight_step(state, tau, g, k_d, scheme, lift)
     dtau = -jac[2] / rate[2] if rate[2] < 0.0 else np.zeros(6)
     return tau, contact, np.vstack([jac + np.outer(rate, dtau), dtau])
 
 
 def predict_path(state: np.ndarray, horizon: float, dt: float = DT, table: Table | None = None,
                  g: float = GRAVITY, k_d: float = K_D, scheme: str = "midpoint",
-                 return_jacobians: bool = False) -> tuple[np.ndarray, ...]:
+                 return_jacobians: bool = False, lift: Lift = None) -> tuple[np.ndarray, ...]:
     """Look-ahead: iterate the model in steps of ``dt`` (the last one shortened to end at ``horizon``),
     through table bounces (Section VIII, Fig. 11).
 
@@ -391,7 +448,9 @@ def predict_path(state: np.ndarray, horizon: float, dt: float = DT, table: Table
     scheme : {"midpoint", "thesis"}
         Discretisation (:data:`SCHEMES`).
     return_jacobians : bool
-        Also return each step's Jacobian.
+        Also return each step's Jacobian and whether it bounced.
+    lift : tuple of 3 floats or None
+        The ball's lift ``ℓ`` [1/s] now (module docstring); ``None``: no spin.
 
     Returns
     -------
@@ -401,6 +460,8 @@ def predict_path(state: np.ndarray, horizon: float, dt: float = DT, table: Table
         ``[p, v]`` at ``times``.
     jacobians : ndarray, shape (K, 6, 6)
         Only with ``return_jacobians``: ``∂ states[k] / ∂ states[k-1]``.
+    bounced : ndarray of bool, shape (K,)
+        Only with ``return_jacobians``: whether step ``k`` had a bounce.
     """
     x = _check_state(state)[:6].copy()
     if not (horizon > 0 and dt > 0 and math.isfinite(horizon)):
@@ -410,11 +471,12 @@ def predict_path(state: np.ndarray, horizon: float, dt: float = DT, table: Table
     times[-1] = horizon
     states = np.empty((n, 6))
     jacobians = np.empty((n, 6, 6)) if return_jacobians else None
+    bounced = np.zeros(n, dtype=bool)
     previous = 0.0
     for k, t in enumerate(times):
-        x, jac, _ = step_with_bounce(x, t - previous, table, g, k_d, scheme)
+        x, jac, bounced[k], lift = step_with_bounce(x, t - previous, table, g, k_d, scheme, lift)
         states[k] = x
         if jacobians is not None:
             jacobians[k] = jac
         previous = t
-    return (times, states, jacobians) if return_jacobians else (times, states)
+    return (times, states, jacobians, bounced) if return_jacobians else (times, states)

@@ -109,7 +109,9 @@ class BallEKF:
 
     State ``x = [p, v]`` (6-D, robot frame, m and m/s); see :mod:`rskills.perception.ball_model` for why
     the thesis's acceleration is not a state. Process model: :func:`~rskills.perception.ball_model.
-    step_with_bounce` in steps of at most ``dt``; covariance through its exact Jacobian.
+    step_with_bounce` in steps of at most ``dt``; covariance through its exact Jacobian. A bounce that the
+    filter predicts sets the ball's lift (the Magnus effect of the spin the table gives it, ``table.spin_lift``),
+    which the flight model then carries until the next initialisation.
 
     Parameters
     ----------
@@ -131,15 +133,15 @@ class BallEKF:
     table : Table or None
         Bounce surface in the tracker's frame (default ``DEFAULT_TABLE``); ``None`` for no bounces.
     gravity, drag : float
-        g [m/s²] and k_D [1/m].
+        g [m/s²] and k_D [1/m] (default ``K_D``, the simulated ball's).
     initial_covariance : float or None
         ``None``: the line fit's covariance; a number c: P₀ = c I (e.g. ``INITIAL_COVARIANCE_THESIS``).
     scheme : {"midpoint", "thesis"}
         Discretisation of the flight (``ball_model.SCHEMES``); the thesis's Euler step drifts ≈ 2 cm in a
         0.5 s look-ahead.
     bounce_std : float
-        Extra velocity process noise [m/s] added in a step with a bounce: the reflection model ignores the spin
-        and friction of the contact, so the filter should trust it less there (0 = the thesis's model).
+        Extra velocity process noise [m/s] added in a step with a bounce, in the filter and in
+        :meth:`predict_ahead`: the bounce model is the least certain part of the process model (0 = the thesis's).
 
     Raises
     ------
@@ -174,6 +176,7 @@ class BallEKF:
         self._kf.R = self.R.copy()
         self._time: float | None = None
         self._has_estimate = False
+        self._lift = None  # the Magnus lift (ball_model.Lift) a predicted bounce gave the ball
         self._buffer: deque = deque()
         self._rejected_run: list = []
         self._count = 0
@@ -216,7 +219,12 @@ class BallEKF:
     @property
     def acceleration(self) -> np.ndarray:
         """``a(v)`` of the estimate, shape (3,) [m/s²] (the thesis's third state block)."""
-        return acceleration(self.state[3:], self.gravity, self.drag)
+        return acceleration(self.state[3:], self.gravity, self.drag, self._lift)
+
+    @property
+    def lift(self) -> np.ndarray:
+        """The ball's lift ``ℓ`` [1/s], shape (3,), set by the last predicted bounce (zero before one)."""
+        return np.zeros(3) if self._lift is None else np.array(self._lift)
 
     # -------------------------------------------------------------------------------------------- update
 
@@ -301,7 +309,8 @@ class BallEKF:
         kf = self._kf
         Q = self.Q if n == 1 and abs(h - self.dt) < 1e-12 else self.Q * (h / self.dt)
         for _ in range(n):
-            x, kf.F, bounced = step_with_bounce(kf.x[:, 0], h, self.table, self.gravity, self.drag, self.scheme)
+            x, kf.F, bounced, self._lift = step_with_bounce(kf.x[:, 0], h, self.table, self.gravity, self.drag,
+                                                            self.scheme, self._lift)
             kf.next_x = x.reshape(6, 1)
             kf.Q = Q + self.Q_bounce if bounced else Q
             kf.predict()
@@ -326,6 +335,7 @@ class BallEKF:
             covariance = self.initial_covariance * np.eye(6)
         self._kf.x = state.reshape(6, 1)
         self._kf.P = covariance
+        self._lift = None
         self._has_estimate = True
         self.initialisations.append(tuple(indices))
         self._buffer.clear()
@@ -376,16 +386,20 @@ class BallEKF:
         positions : ndarray, shape (K, 3)
             Predicted positions [m].
         covariances : ndarray, shape (K, 3, 3)
-            Their covariances [m²] (state covariance propagated with the Jacobian and Q).
+            Their covariances [m²]: the state covariance propagated with the Jacobian, Q, and the bounce noise
+            in a step with a bounce, as the filter propagates its own.
         """
         self._require()
         step = self.dt if dt is None else dt
-        offsets, states, jacobians = predict_path(self._kf.x[:, 0], horizon, step, self.table, self.gravity,
-                                                  self.drag, self.scheme, return_jacobians=True)
+        offsets, states, jacobians, bounced = predict_path(self._kf.x[:, 0], horizon, step, self.table,
+                                                           self.gravity, self.drag, self.scheme,
+                                                           return_jacobians=True, lift=self._lift)
         steps = np.diff(offsets, prepend=0.0)
         covariance = self._kf.P
         covariances = np.empty((offsets.size, 3, 3))
         for k, jac in enumerate(jacobians):
             covariance = jac @ covariance @ jac.T + self.Q * (steps[k] / self.dt)
+            if bounced[k]:
+                covariance = covariance + self.Q_bounce
             covariances[k] = covariance[:3, :3]
         return self._time + offsets, states[:, :3], covariances

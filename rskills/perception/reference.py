@@ -13,10 +13,11 @@ MAX_BOUNCES = 20
 
 def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = None, g: float = GRAVITY,
                     k_d: float = K_D, rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
-    """Integrate ``ṗ = v, v̇ = −g e_z − k_D|v|v`` from ``state`` at ``times[0]``, bouncing on ``table``.
+    """Integrate ``ṗ = v, v̇ = −g e_z − k_D|v|v (+ ℓ × v)`` from ``state`` at ``times[0]``, bouncing on ``table``.
 
     A bounce is the event "centre at the contact plane, moving down, over the table"; the velocity is
-    multiplied by ``table.restitution`` and integration restarts.
+    multiplied by ``table.restitution``, the lift becomes ``table.lift_after_bounce`` of the velocity at the
+    contact (``ℓ = 0`` before the first bounce) and integration restarts.
 
     Parameters
     ----------
@@ -38,7 +39,7 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
         raise ValueError(f"need a (6,) state and increasing (K,) times, got {x.shape} and {t.shape}")
     out = np.empty((t.size, 6))
     out[0] = x
-    fun = lambda _, y: derivative(y, g, k_d)
+    lift = None
     events = None
     if table is not None:
         def touch(_, y):
@@ -50,7 +51,7 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
         pending = t[done:]
         if pending.size == 0:
             return out
-        sol = solve_ivp(fun, (start, pending[-1]), x, method="DOP853", t_eval=pending, events=events,
+        sol = solve_ivp(lambda _, y, lift=lift: derivative(y, g, k_d, lift), (start, pending[-1]), x, method="DOP853", t_eval=pending, events=events,
                         rtol=rtol, atol=atol)
         if not sol.success:
             raise RuntimeError(f"solve_ivp failed: {sol.message}")
@@ -60,6 +61,7 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
             return out
         start, x = sol.t_events[0][0], sol.y_events[0][0].copy()
         if table.covers(x[0], x[1]):
+            lift = table.lift_after_bounce(x[3:])
             x[3:] *= np.asarray(table.restitution, dtype=float)
         else:  # falls past the table: no more bounces
             events = None

@@ -1,5 +1,7 @@
 """The process model: the thesis's regression value, Jacobians against finite differences, bounces."""
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -32,17 +34,18 @@ def thesis_code_jacobian(state, dt, k_d=bm.K_D):
     return jac
 
 
-def test_drag_constant_is_the_thesis_value():
-    assert bm.K_D == pytest.approx(0.47 * 1.293 * 0.0013 / (2 * 0.0027))
-    assert bm.K_D == pytest.approx(0.146, abs=1e-3)
+def test_drag_constant_is_the_balls_and_the_thesis_rounds_its_area():
+    assert bm.K_D == pytest.approx(0.47 * 1.293 * np.pi * 0.02**2 / (2 * 0.0027))
+    assert bm.K_D == pytest.approx(0.1414, abs=1e-4)
+    assert bm.K_D_THESIS == pytest.approx(0.146, abs=1e-3)
 
 
 def test_thesis_one_step_regression_value():
-    nxt = bm.step(THESIS_START, 1 / 120, g=9.8)
+    nxt = bm.step(THESIS_START, 1 / 120, g=9.8, k_d=bm.K_D_THESIS)  # the thesis code's A = 0.0013 m²
     np.testing.assert_allclose(nxt[:3], [0.500833, 0.500833, 0.500153], atol=1e-6)
     np.testing.assert_allclose(nxt[3:6], [0.099979, 0.099979, 0.018312], atol=1e-6)
     np.testing.assert_allclose(nxt[6:], [-0.002534, -0.002534, -9.802534], atol=1e-6)
-    np.testing.assert_allclose(bm.step(THESIS_START[:6], 1 / 120, g=9.8), nxt[:6])  # 6-D: same [p, v]
+    np.testing.assert_allclose(bm.step(THESIS_START[:6], 1 / 120, g=9.8, k_d=bm.K_D_THESIS), nxt[:6])  # 6-D too
 
 
 def test_derivative_is_velocity_and_model_acceleration():
@@ -97,15 +100,58 @@ def test_bounce_reflects_only_a_falling_ball_at_the_table():
 @pytest.mark.parametrize("height", [0.81, 0.795, 0.785, 0.77])
 def test_bounce_step_jacobian_matches_finite_differences(table, scheme, height):
     x = np.array([0.1, 0.0, height, 2.0, 3.0, -3.5])
-    nxt, jac, bounced = bm.step_with_bounce(x, 1 / 120, table, scheme=scheme)
-    assert bounced == (height < 0.81)
+    nxt, jac, bounced, lift = bm.step_with_bounce(x, 1 / 120, table, scheme=scheme)
+    assert bounced == (height < 0.81) and lift is None  # the table gives no spin (spin_lift = 0)
     numeric = numeric_jacobian(lambda s: bm.step_with_bounce(s, 1 / 120, table, scheme=scheme)[0], x)
     np.testing.assert_allclose(jac, numeric, atol=1e-7)
+
+
+@pytest.mark.parametrize("scheme", bm.SCHEMES)
+@pytest.mark.parametrize("height", [0.81, 0.785])
+def test_spinning_bounce_step_jacobian_matches_finite_differences(table, scheme, height):
+    """With lift before the step and a table that gives spin: the Jacobian for the lift the step starts with."""
+    spinning = replace(table, spin_lift=0.05)
+    x = np.array([0.1, 0.0, height, 2.0, 3.0, -3.5])
+    before = (0.3, -0.2, 0.1)
+    _, jac, bounced, lift = bm.step_with_bounce(x, 1 / 120, spinning, scheme=scheme, lift=before)
+    assert bounced == (height < 0.81)
+    if bounced:  # ℓ = κ e_z × v at the contact: (−κ v_y, κ v_x, 0), v near the launch's
+        assert lift[0] == pytest.approx(-0.05 * 3.0, rel=0.05) and lift[1] == pytest.approx(0.05 * 2.0, rel=0.05)
+        assert lift[2] == 0.0
+    else:
+        assert lift == before
+    numeric = numeric_jacobian(lambda s: bm.step_with_bounce(s, 1 / 120, spinning, scheme=scheme,
+                                                             lift=before)[0], x)
+    # exact without a bounce; with one, the Jacobian leaves out the new lift's dependence on the contact
+    # velocity (the lift is a parameter of the flight): ∂(ℓ × v)/∂v_c over the rest of the step, ~ κ v dt ~ 1e-3
+    np.testing.assert_allclose(jac, numeric, atol=2e-3 if bounced else 1e-7)
+    if bounced:
+        assert np.abs(jac - numeric).max() > 1e-5  # the left-out term is really there
+
+
+def test_lift_is_the_magnus_cross_product():
+    v = np.array([0.3, 2.0, 4.0])
+    lift = (-0.1, 0.02, 0.0)
+    np.testing.assert_allclose(bm.acceleration(v, lift=lift) - bm.acceleration(v), np.cross(lift, v))
+    numeric = numeric_jacobian(lambda u: bm.acceleration(u, lift=lift), v)
+    np.testing.assert_allclose(bm.drag_jacobian(v, lift=lift), numeric, atol=1e-8)
+
+
+def test_predict_path_through_a_spinning_bounce_matches_the_ode(table):
+    spinning = replace(table, spin_lift=0.05)
+    x0 = np.array([0.0, -1.5, 1.2, 0.2, 4.0, 1.0])
+    times, states = bm.predict_path(x0, 0.8, table=spinning)
+    exact = simulate_flight(x0, np.concatenate([[0.0], times]), spinning)[1:]
+    plain = simulate_flight(x0, np.concatenate([[0.0], times]), table)[1:]
+    assert np.abs(plain[:, :3] - exact[:, :3]).max() > 0.01  # the lift matters
+    assert np.abs(states[:, :3] - exact[:, :3]).max() < 2e-3
 
 
 def test_no_bounce_off_the_table(table):
     x = np.array([1.0, 0.0, 0.785, 0.0, 1.0, -3.0])  # x = 1 m is beyond the table's side
     assert not bm.step_with_bounce(x, 1 / 120, table)[2]
+    with pytest.raises(ValueError, match="spin_lift"):
+        replace(table, spin_lift=float("nan"))
 
 
 def test_predict_path_through_a_bounce_matches_the_ode(table):

@@ -234,3 +234,30 @@ def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
     assert np.trace(noisy.covariance[3:, 3:]) > np.trace(plain.covariance[3:, 3:])
     with pytest.raises(ValueError, match="bounce_std"):
         BallEKF(bounce_std=-1.0)
+
+
+@pytest.mark.parametrize("spin_lift", [0.0, 0.01])
+def test_predict_ahead_covariance_equals_the_filters_own_after_a_bounce(spin_lift):
+    """The look-ahead propagates the covariance as the filter does through a bounce (bounce noise included) and
+    carries the lift the bounce gives: predicting 0.4 s ahead, then letting the filter run that long on dropouts,
+    gives the same state and covariance."""
+    from dataclasses import replace
+
+    table = replace(TABLE, spin_lift=spin_lift)
+    dense, truth, rec = synthetic_throw(np.random.default_rng(3), outlier_probability=0.0)
+    bounce = int(np.argmax(np.diff(np.sign(truth[:, 5])) > 0)) + 1
+    start = bounce - 20  # 1/6 s before the bounce
+    ekf = BallEKF(table=table, bounce_std=0.1)
+    for t, z in zip(rec.times[:start], rec.positions[:start]):
+        ekf.update(t, z)
+    times, positions, covariances = ekf.predict_ahead(48 / 120)
+    for t in dense[start:start + 48]:
+        ekf.update(t, np.full(3, np.nan))
+    assert ekf.time == pytest.approx(times[-1])
+    assert (ekf.lift != 0).any() == (spin_lift > 0)  # the filter passed the bounce and took its spin
+    np.testing.assert_allclose(positions[-1], ekf.state[:3], atol=1e-9)
+    np.testing.assert_allclose(covariances[-1], ekf.covariance[:3, :3], rtol=1e-9, atol=1e-15)
+    without = BallEKF(table=table, bounce_std=0.0)
+    for t, z in zip(rec.times[:start], rec.positions[:start]):
+        without.update(t, z)
+    assert np.trace(covariances[-1]) > 1.2 * np.trace(without.predict_ahead(48 / 120)[2][-1])  # the noise counts

@@ -221,6 +221,10 @@ class TrackerConfig:
     restitution: list[float] = ranged([0.92, 0.92, -0.905], ge=-1.0, le=1.0, length=3,
                                       why="ball-table velocity factors x, y, z")
     bounce_std: float = ranged(0.1, ge=0.0, why="m/s")  # extra velocity noise at a bounce; 0 = the thesis's model
+    # The bounce's spin (Magnus lift per m/s at the contact) and duration, fitted with the restitution on the
+    # simulator (rskills.sim.calibration.fit_table_bounce); 0 and 0 = the thesis's instantaneous, spinless bounce.
+    spin_lift: float = ranged(0.0, why="1/m")
+    contact_time: float = ranged(0.0, ge=0.0, why="s")
 
 
 @dataclass

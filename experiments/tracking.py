@@ -15,7 +15,7 @@ frame. Topics written:
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import partial
 
 import numpy as np
@@ -66,7 +66,8 @@ def tracker_table(restitution) -> Table:
 
 def tracker_factory(tracker: DictConfig, gate: str, noise: float):
     """A ``BallEKF`` factory from the ``tracker`` config, a gate name and the measurement noise σ [m]."""
-    return partial(BallEKF, table=tracker_table(tracker.restitution), gate=GATES[gate], measurement_std=noise,
+    table = replace(tracker_table(tracker.restitution), spin_lift=tracker.spin_lift, contact_time=tracker.contact_time)
+    return partial(BallEKF, table=table, gate=GATES[gate], measurement_std=noise,
                    process_std=tracker.process_noise, max_rejections=tracker.max_rejections,
                    bounce_std=tracker.bounce_std, dt=1.0 / tracker.rate_hz)
 

@@ -1,13 +1,19 @@
 # Ball EKF of Section VIII (reference-values.md §1). R is the motion capture's noise and the gate is chosen per
-# experiment (experiment.gates); restitution is measured on the simulator (0.921, 0.920, -0.905 +- 0.004/0.013
-# over the 50 test throws, rskills.sim.calibration.table_velocity_factors; tests/experiments/test_config.py checks
-# it); bounce_std models the spin and friction the reflection ignores (0 = the thesis's model).
+# experiment (experiment.gates). The bounce model is fitted by least squares on 100 simulated throws (seed
+# rskills.sim.calibration.BOUNCE_FIT_SEED = 20261213, disjoint from the tracking study's and the tests'):
+#   fit_table_bounce(Simulator(), zip(*Thrower().sample_many(default_rng(BOUNCE_FIT_SEED), 100)))
+# gave e_t 0.9203, e_n -0.9184, spin_lift 0.0509 1/m, contact_time 4.04 ms (rms 7.0 mm of the predictions through
+# the bounce against 8.3 mm for the best spinless, instantaneous bounce; what remains is the simulator's scatter of
+# the normal restitution over where in a step the contact begins). tests/sim/test_bounce_fit.py checks the values
+# on held-out throws. bounce_std is extra velocity noise at a bounce (0 = the thesis's model).
 defaults:
   - tracker_schema
   - _self_
 name: ekf
 rate_hz: 120.0
-process_noise: 0.001
+process_noise: 0.0003
 max_rejections: 4
-restitution: [0.92, 0.92, -0.905]
-bounce_std: 0.1
+restitution: [0.920, 0.920, -0.918]
+spin_lift: 0.0509
+contact_time: 0.00404
+bounce_std: 0.05

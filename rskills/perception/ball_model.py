@@ -19,7 +19,8 @@ Bounce (Section VIII, "reflection coefficient")
 -----------------------------------------------
 When a step takes the ball's centre down through the contact plane (table height + ball radius) above the
 table, the step is split at the contact: flight to the plane, ``v ← v ⊙ e`` with ``e = [0.73, 0.73, −0.92]``,
-flight for the rest of the step. (The thesis's code reflects the velocity and re-predicts the whole step,
+flight for the rest of the step. Beyond the thesis, the bounce may last :attr:`Table.contact_time`: the
+height after the bounce is moved back by ``Δ v_z`` (the ball leaves the plane Δ later). (The thesis's code reflects the velocity and re-predicts the whole step,
 which bounces up to one step early.)
 
 Spin from the bounce (beyond the thesis)
@@ -91,6 +92,9 @@ class Table:
     spin_lift : float
         κ [1/m]: a bounce gives the ball the lift ``ℓ = κ e_z × v`` (``v`` its velocity at the contact), the
         Magnus effect of the topspin the contact's friction gives it (module docstring); 0 = the thesis's model.
+    contact_time : float
+        Δ [s] ≥ 0: the ball leaves the contact plane Δ after it reached it (a real contact lasts a few
+        milliseconds; its horizontal motion goes on meanwhile); 0 = the thesis's instantaneous bounce.
     """
 
     height: float = 0.76
@@ -99,16 +103,27 @@ class Table:
     restitution: tuple[float, float, float] = RESTITUTION
     ball_radius: float = BALL_RADIUS
     spin_lift: float = 0.0
+    contact_time: float = 0.0
 
     def __post_init__(self):
         if len(self.restitution) != 3 or not self.restitution[2] < 0:
             raise ValueError(f"restitution must be 3 factors with a negative z factor, got {self.restitution}")
         if not math.isfinite(self.spin_lift):
             raise ValueError(f"Table.spin_lift must be finite, got {self.spin_lift}")
+        if not (math.isfinite(self.contact_time) and self.contact_time >= 0):
+            raise ValueError(f"Table.contact_time must be finite and >= 0, got {self.contact_time}")
         for name in ("x_limits", "y_limits"):
             low, high = getattr(self, name)
             if not low < high:
                 raise ValueError(f"Table.{name} must be (low, high) with low < high, got {(low, high)}")
+
+    def reflection(self) -> np.ndarray:
+        """The bounce's linear map of the state at the contact, shape (6, 6): ``v ← v ⊙ e``, and the height
+        moved back by ``Δ v_z'`` so that the ball leaves the plane :attr:`contact_time` later."""
+        e = np.asarray(self.restitution, dtype=float)
+        reflect = np.diag(np.concatenate([np.ones(3), e]))
+        reflect[2, 5] = -self.contact_time * e[2]
+        return reflect
 
     @property
     def contact_height(self) -> float:
@@ -395,12 +410,12 @@ def step_with_bounce(state: np.ndarray, dt: float, table: Table | None, g: float
     tau, contact, jac1 = _contact(state, dt, zc, g, k_d, scheme, lift)
     if not table.covers(contact[0], contact[1]):
         return nxt, jac, False, lift
-    factors = np.concatenate([np.ones(3), np.asarray(table.restitution, dtype=float)])
-    reflected = contact * factors
+    reflect = table.reflection()
+    reflected = reflect @ contact
     lift = table.lift_after_bounce(contact[3:6])
     nxt, jac2, rate2 = flight_step(reflected, dt - tau, g, k_d, scheme, lift)
     dtau = jac1[6]
-    jac = (jac2 * factors) @ jac1[:6] - np.outer(rate2, dtau)
+    jac = (jac2 @ reflect) @ jac1[:6] - np.outer(rate2, dtau)
     return nxt, jac, True, lift
 
 

@@ -3,6 +3,7 @@ validation gate, resets, a line-fit initialisation and bounce-aware prediction."
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 from collections import deque
@@ -319,17 +320,18 @@ class BallEKF:
 
     def _try_initialise(self) -> bool:
         """Line fit over the buffer once it holds ``init_samples`` measurements; on an inconsistent fit
-        (a residual beyond the gate) discard the worst measurement and wait for the next."""
+        (a residual beyond the gate) discard the measurements :meth:`_inconsistent` names and wait for more."""
         while len(self._buffer) > self.init_samples:
             self.discarded.append(self._buffer.popleft()[0])
         if len(self._buffer) < self.init_samples:
             return False
         indices, times, points = zip(*self._buffer)
-        state, covariance, chi2_residuals = self._line_fit(np.array(times), np.hstack(points).T)
-        worst = int(np.argmax(chi2_residuals))
-        if chi2_residuals[worst] > self.gate:
-            self.discarded.append(indices[worst])
-            del self._buffer[worst]
+        times, points = np.array(times), np.hstack(points).T
+        state, covariance, chi2_residuals = self._line_fit(times, points)
+        if chi2_residuals.max() > self.gate:
+            for position in sorted(self._inconsistent(times, points, chi2_residuals), reverse=True):
+                self.discarded.append(indices[position])
+                del self._buffer[position]
             return False
         if self.initial_covariance is not None:
             covariance = self.initial_covariance * np.eye(6)
@@ -341,6 +343,21 @@ class BallEKF:
         self._buffer.clear()
         self._rejected_run = []
         return True
+
+    def _inconsistent(self, times: np.ndarray, points: np.ndarray, chi2_residuals: np.ndarray) -> tuple[int, ...]:
+        """Positions (in the window) of the fewest measurements, one or else two, whose removal leaves a consistent
+        line fit of at least 3; if none, the worst. (Discarding only the worst fails on two outliers: they can
+        drag the line so that a good measurement is the worst, and stay in the window for ever.)"""
+        n = len(times)
+        order = np.argsort(-chi2_residuals)  # try the largest residuals first
+        for size in (1, 2):
+            if n - size < 3:
+                break
+            for drop in itertools.combinations(order.tolist(), size):
+                keep = np.setdiff1d(np.arange(n), drop)
+                if self._line_fit(times[keep], points[keep])[2].max() <= self.gate:
+                    return drop
+        return (int(order[0]),)
 
     def _line_fit(self, times: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Position and velocity at the last time by a least-squares line through ``points`` after

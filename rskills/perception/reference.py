@@ -15,9 +15,10 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
                     k_d: float = K_D, rtol: float = 1e-10, atol: float = 1e-12) -> np.ndarray:
     """Integrate ``ṗ = v, v̇ = −g e_z − k_D|v|v (+ ℓ × v)`` from ``state`` at ``times[0]``, bouncing on ``table``.
 
-    A bounce is the event "centre at the contact plane, moving down, over the table"; the velocity is
-    multiplied by ``table.restitution``, the lift becomes ``table.lift_after_bounce`` of the velocity at the
-    contact (``ℓ = 0`` before the first bounce) and integration restarts.
+    A bounce is the event "centre at the contact plane, moving down, over the table"; the state is reflected
+    (``table.reflection()``: the velocity multiplied by ``table.restitution``, the contact time), the lift becomes
+    ``table.lift_after_bounce`` of the velocity at the contact (``ℓ = 0`` before the first bounce) and
+    integration restarts.
 
     Parameters
     ----------
@@ -62,7 +63,7 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
         start, x = sol.t_events[0][0], sol.y_events[0][0].copy()
         if table.covers(x[0], x[1]):
             lift = table.lift_after_bounce(x[3:])
-            x[3:] *= np.asarray(table.restitution, dtype=float)
+            x = table.reflection() @ x
         else:  # falls past the table: no more bounces
             events = None
     raise RuntimeError(f"more than {MAX_BOUNCES} bounces")

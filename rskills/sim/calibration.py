@@ -3,8 +3,10 @@
 ``drop_bounce_height`` drops the ball onto the table; ``paddle_restitution`` throws it along the normal onto the
 paddle while a PD controller (with gravity compensation) holds the arm; ``calibrate_damping`` bisects one pair's
 direct-form damping for a target measurement; ``table_velocity_factors`` measures what the ball tracker's bounce
-model needs (the velocity factors of a table bounce, ``tracker.restitution``). They change only the
-``Simulator``'s state, and ``calibrate_damping`` the pair's ``solref`` in its model (restored afterwards).
+model needs (the velocity factors of a table bounce); ``fit_table_bounce`` fits the tracker's bounce model, with the
+spin the contact gives the ball, by least squares on simulated flights (``tracker.restitution`` and
+``tracker.spin_lift``). They change only the ``Simulator``'s state, and ``calibrate_damping`` the pair's
+``solref`` in its model (restored afterwards).
 """
 
 from __future__ import annotations
@@ -13,7 +15,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from scipy.optimize import least_squares
+
+from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import arm, world
+from rskills.sim.flight import fly_ball
 from rskills.sim.simulator import Simulator
 
 PADDLE_TEST_POSE = np.array([0.0, 0.6, 0.9, 0.0, 0.0, 0.0])
@@ -173,3 +179,91 @@ def table_velocity_factors(sim: Simulator, throws, max_time: float = 1.5) -> np.
         ratio[0] = ratio[0] if abs(before[0]) >= 0.05 else np.nan
         rows.append(ratio)
     return np.array(rows)
+
+
+BOUNCE_FIT_SEED = 20261213
+"""Seed of the throws :func:`fit_table_bounce` was run on for ``conf/tracker/ekf.yaml`` (disjoint from the tests'
+held-out throws, the tracking study's seeds and the fixed test set)."""
+BOUNCE_FIT_STARTS = (30, 20, 10, 3)
+"""Frames before the first bounce from which the fit's predictions start."""
+
+
+def world_table(restitution=(0.92, 0.92, -0.905), spin_lift: float = 0.0, contact_time: float = 0.0) -> Table:
+    """The simulator's table top as the tracker's bounce surface, in the world frame."""
+    x = (world.TABLE_CENTRE_X - world.TABLE_WIDTH / 2, world.TABLE_CENTRE_X + world.TABLE_WIDTH / 2)
+    y = (world.TABLE_END_Y - world.TABLE_LENGTH, world.TABLE_END_Y)
+    return Table(height=world.TABLE_HEIGHT, x_limits=x, y_limits=y, restitution=tuple(restitution),
+                 spin_lift=spin_lift, contact_time=contact_time)
+
+
+def bounce_flights(sim: Simulator, throws, duration: float = 1.2) -> list[tuple[np.ndarray, np.ndarray, int]]:
+    """Each throw's flight at 120 Hz while in play (above the table plane): times (K,) [s], states (K, 6)
+    ``[p, v]`` [m, m/s], and the frame of its first bounce (the first frame after the ball turned upward)."""
+    flights = []
+    for k, (position, velocity) in enumerate(throws):
+        times, positions, velocities = fly_ball(sim, position, velocity, duration)
+        below = np.flatnonzero(positions[:, 2] < world.TABLE_HEIGHT)
+        end = below[0] if below.size else times.size
+        rising = np.flatnonzero((velocities[:end - 1, 2] < 0) & (velocities[1:end, 2] > 0))
+        if not rising.size:
+            raise ValueError(f"throw {k} does not bounce on the table within {duration} s")
+        flights.append((times[:end], np.hstack([positions, velocities])[:end], int(rising[0]) + 1))
+    return flights
+
+
+def bounce_prediction_errors(flights, table: Table, horizon_frames: int = 60,
+                             starts=BOUNCE_FIT_STARTS) -> np.ndarray:
+    """Position errors (N, 3) [m] of the tracker's process model (``ball_model.predict_path`` through ``table``'s
+    bounce, ``K_D``) predicting each flight from its exact state ``starts`` frames before the bounce, at every
+    frame after the bounce up to ``horizon_frames`` after the start (and while the ball is in play)."""
+    errors = []
+    for times, states, bounce in flights:
+        for before in starts:
+            start = bounce - before
+            stop = min(start + horizon_frames, times.size - 1)
+            if start < 0 or stop <= bounce:
+                continue
+            offsets, predicted = predict_path(states[start], times[stop] - times[start], times[1] - times[0],
+                                              table)
+            frames = start + 1 + np.arange(offsets.size)
+            after = frames >= bounce
+            errors.append(predicted[after, :3] - states[frames[after], :3])
+    return np.vstack(errors)
+
+
+def fit_table_bounce(sim: Simulator, throws, duration: float = 1.2) -> dict[str, float]:
+    """Least-squares fit of the tracker's bounce model to the simulator's table bounces.
+
+    The model (``ball_model``): at a bounce ``v ← v ⊙ (e_t, e_t, e_n)``, the ball leaves the table a contact time
+    ``Δ`` after it reached it, and its flight afterwards carries the Magnus lift ``ℓ = κ e_z × v_contact`` of the
+    topspin that the contact's friction gives it. ``e_t``, ``e_n``, ``κ`` and ``Δ`` minimise the squared position
+    errors of predictions through the bounce from exact simulated states (:func:`bounce_prediction_errors`), so
+    they describe the contact as the tracker sees it.
+
+    Parameters
+    ----------
+    throws : sequence of (position (3,), velocity (3,))
+        Launch states [m], [m/s], arm parked; each must bounce on the table within ``duration`` [s].
+
+    Returns
+    -------
+    dict
+        ``tangential`` (e_t), ``normal`` (e_n, negative), ``spin_lift`` (κ [1/m]), ``contact_time`` (Δ [s]),
+        ``rms`` [m] of the fitted errors, ``rms_instant_no_spin`` [m] of the best fit of ``e_t, e_n`` alone
+        (κ = Δ = 0, the thesis's form), ``throws``.
+    """
+    flights = bounce_flights(sim, throws, duration)
+
+    def residuals(theta):
+        e_t, e_n, spin_lift, contact_time = theta
+        table = world_table((e_t, e_t, e_n), spin_lift, contact_time)
+        return bounce_prediction_errors(flights, table).ravel()
+
+    scale = np.array([0.01, 0.01, 0.01, 0.001])
+    fit = least_squares(residuals, np.array([0.92, -0.905, 0.0, 0.004]), x_scale=scale, diff_step=1e-4)
+    plain = least_squares(lambda theta: residuals(np.append(theta, [0.0, 0.0])), np.array([0.92, -0.905]),
+                          x_scale=scale[:2], diff_step=1e-4)
+    rms = lambda r: float(np.sqrt(np.mean(r**2)))
+    return {"tangential": float(fit.x[0]), "normal": float(fit.x[1]), "spin_lift": float(fit.x[2]),
+            "contact_time": float(fit.x[3]), "rms": rms(fit.fun), "rms_instant_no_spin": rms(plain.fun),
+            "throws": len(flights)}

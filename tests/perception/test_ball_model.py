@@ -110,7 +110,7 @@ def test_bounce_step_jacobian_matches_finite_differences(table, scheme, height):
 @pytest.mark.parametrize("height", [0.81, 0.785])
 def test_spinning_bounce_step_jacobian_matches_finite_differences(table, scheme, height):
     """With lift before the step and a table that gives spin: the Jacobian for the lift the step starts with."""
-    spinning = replace(table, spin_lift=0.05)
+    spinning = replace(table, spin_lift=0.05, contact_time=0.004)
     x = np.array([0.1, 0.0, height, 2.0, 3.0, -3.5])
     before = (0.3, -0.2, 0.1)
     _, jac, bounced, lift = bm.step_with_bounce(x, 1 / 120, spinning, scheme=scheme, lift=before)
@@ -138,7 +138,7 @@ def test_lift_is_the_magnus_cross_product():
 
 
 def test_predict_path_through_a_spinning_bounce_matches_the_ode(table):
-    spinning = replace(table, spin_lift=0.05)
+    spinning = replace(table, spin_lift=0.05, contact_time=0.004)
     x0 = np.array([0.0, -1.5, 1.2, 0.2, 4.0, 1.0])
     times, states = bm.predict_path(x0, 0.8, table=spinning)
     exact = simulate_flight(x0, np.concatenate([[0.0], times]), spinning)[1:]
@@ -152,6 +152,8 @@ def test_no_bounce_off_the_table(table):
     assert not bm.step_with_bounce(x, 1 / 120, table)[2]
     with pytest.raises(ValueError, match="spin_lift"):
         replace(table, spin_lift=float("nan"))
+    with pytest.raises(ValueError, match="contact_time"):
+        replace(table, contact_time=-0.001)
 
 
 def test_predict_path_through_a_bounce_matches_the_ode(table):

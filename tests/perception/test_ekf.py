@@ -133,6 +133,20 @@ def test_initialisation_discards_an_outlier_in_its_window():
     assert np.abs(result.states[-1, :3] - truth[-1, :3]).max() < 5e-3
 
 
+@pytest.mark.parametrize("frames", [(3, 4), (0, 1), (1, 3)])
+@pytest.mark.parametrize("offset", [[0.0, 0.0, 0.3], [0.1, 0.1, 0.1]])
+def test_initialisation_discards_two_outliers_in_its_window(frames, offset):
+    """Two outliers can drag the line so that a good measurement is the worst (two neighbours moved alike); when
+    only the worst was discarded, both outliers stayed in the window and the tracker never initialised (found at
+    10 % outliers in the tracking study: frames 3 and 4 of a throw)."""
+    t, truth, z = straight_stream(30)
+    z[list(frames)] += offset
+    result = track_offline(t, z, lambda: BallEKF(table=None))
+    assert result.rejected[list(frames)].all() and not result.accepted[list(frames)].any()
+    assert result.accepted[8:].all()
+    assert np.abs(result.states[-1, :3] - truth[-1, :3]).max() < 5e-3
+
+
 def test_thesis_initial_covariance_option():
     ekf, t, truth = tracking_filter(60, initial_covariance=1e5**2)
     assert np.abs(ekf.state[:3] - truth[-1, :3]).max() < 5e-3

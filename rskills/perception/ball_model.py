@@ -19,9 +19,9 @@ Bounce (Section VIII, "reflection coefficient")
 -----------------------------------------------
 When a step takes the ball's centre down through the contact plane (table height + ball radius) above the
 table, the step is split at the contact: flight to the plane, ``v ← v ⊙ e`` with ``e = [0.73, 0.73, −0.92]``,
-flight for the rest of the step. Beyond the thesis, the bounce may last :attr:`Table.contact_time`: the
-height after the bounce is moved back by ``Δ v_z`` (the ball leaves the plane Δ later). (The thesis's code reflects the velocity and re-predicts the whole step,
-which bounces up to one step early.)
+flight for the rest of the step. (The thesis's code reflects the velocity and re-predicts the whole step,
+which bounces up to one step early.) Beyond the thesis, the bounce may last :attr:`Table.contact_time` Δ: the
+height after the bounce is moved back by ``Δ v_z`` (the ball leaves the plane Δ later).
 
 Spin from the bounce (beyond the thesis)
 ----------------------------------------

@@ -52,7 +52,8 @@ def simulate_flight(state: np.ndarray, times: np.ndarray, table: Table | None = 
         pending = t[done:]
         if pending.size == 0:
             return out
-        sol = solve_ivp(lambda _, y, lift=lift: derivative(y, g, k_d, lift), (start, pending[-1]), x, method="DOP853", t_eval=pending, events=events,
+        fun = lambda _, y, lift=lift: derivative(y, g, k_d, lift)
+        sol = solve_ivp(fun, (start, pending[-1]), x, method="DOP853", t_eval=pending, events=events,
                         rtol=rtol, atol=atol)
         if not sol.success:
             raise RuntimeError(f"solve_ivp failed: {sol.message}")

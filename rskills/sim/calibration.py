@@ -4,8 +4,8 @@
 paddle while a PD controller (with gravity compensation) holds the arm; ``calibrate_damping`` bisects one pair's
 direct-form damping for a target measurement; ``table_velocity_factors`` measures what the ball tracker's bounce
 model needs (the velocity factors of a table bounce); ``fit_table_bounce`` fits the tracker's bounce model, with the
-spin the contact gives the ball, by least squares on simulated flights (``tracker.restitution`` and
-``tracker.spin_lift``). They change only the ``Simulator``'s state, and ``calibrate_damping`` the pair's
+spin the contact gives the ball and its duration, by least squares on simulated flights (``tracker.restitution``,
+``tracker.spin_lift``, ``tracker.contact_time``). They change only the ``Simulator``'s state, and ``calibrate_damping`` the pair's
 ``solref`` in its model (restored afterwards).
 """
 
@@ -14,7 +14,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-
 from scipy.optimize import least_squares
 
 from rskills.perception.ball_model import Table, predict_path
@@ -260,9 +259,12 @@ def fit_table_bounce(sim: Simulator, throws, duration: float = 1.2) -> dict[str,
         return bounce_prediction_errors(flights, table).ravel()
 
     scale = np.array([0.01, 0.01, 0.01, 0.001])
-    fit = least_squares(residuals, np.array([0.92, -0.905, 0.0, 0.004]), x_scale=scale, diff_step=1e-4)
+    low, high = np.array([0.0, -1.0, -np.inf, 0.0]), np.array([1.0, -1e-3, np.inf, world.STEPS_PER_FRAME *
+                                                                 world.TIMESTEP])  # a contact within a frame
+    fit = least_squares(residuals, np.array([0.92, -0.905, 0.0, 0.004]), bounds=(low, high), x_scale=scale,
+                        diff_step=1e-4)
     plain = least_squares(lambda theta: residuals(np.append(theta, [0.0, 0.0])), np.array([0.92, -0.905]),
-                          x_scale=scale[:2], diff_step=1e-4)
+                          bounds=(low[:2], high[:2]), x_scale=scale[:2], diff_step=1e-4)
     rms = lambda r: float(np.sqrt(np.mean(r**2)))
     return {"tangential": float(fit.x[0]), "normal": float(fit.x[1]), "spin_lift": float(fit.x[2]),
             "contact_time": float(fit.x[3]), "rms": rms(fit.fun), "rms_instant_no_spin": rms(plain.fun),

@@ -67,14 +67,22 @@ def test_the_biorob_config_is_the_simulated_arm(compose_config):
     assert robot_spec(compose_config("robot=biorob").robot) == BIOROB
 
 
-def test_the_trackers_bounce_factors_are_the_simulators(compose_config):
+def test_the_trackers_bounce_model_predicts_held_out_simulated_throws(compose_config):
+    """conf/tracker's bounce (fitted by fit_table_bounce on throws of BOUNCE_FIT_SEED) on 20 other throws (the
+    fixed test set): predictions through the bounce from exact states, against the spinless, instantaneous bounce
+    with the contact's velocity factors (0.92, -0.905) that the tracker used before."""
     import numpy as np
 
     from rskills.sim import Simulator, test_set
-    from rskills.sim.calibration import table_velocity_factors
+    from rskills.sim.calibration import bounce_flights, bounce_prediction_errors, world_table
 
-    positions, velocities = test_set(20)
-    measured = np.nanmean(table_velocity_factors(Simulator(), list(zip(positions, velocities))), axis=0)
-    configured = np.array(compose_config("experiment=tracking").tracker.restitution)
-    assert np.abs(configured[:2] - measured[:2]).max() < 0.005  # spread over throws: 0.004
-    assert abs(configured[2] - measured[2]) < 0.01  # spread: 0.013
+    tracker = compose_config("experiment=tracking").tracker
+    flights = bounce_flights(Simulator(), list(zip(*test_set(20))))
+    fitted = bounce_prediction_errors(flights, world_table(tracker.restitution, tracker.spin_lift,
+                                                           tracker.contact_time))
+    before = bounce_prediction_errors(flights, world_table((0.92, 0.92, -0.905)))
+    rms = lambda e: float(np.sqrt(np.mean(e**2)))
+    # measured: 6.0 mm against 10.7 mm (median 5.7 against 16.6 mm); what remains is the simulator's scatter of the
+    # normal restitution over where in a step the contact begins
+    assert rms(fitted) < 0.008 and rms(fitted) < 0.7 * rms(before)
+    assert np.median(np.linalg.norm(fitted, axis=1)) < 0.5 * np.median(np.linalg.norm(before, axis=1))

@@ -31,7 +31,7 @@ SAVE ?=
 # Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
 RERUN_ADDR ?= 127.0.0.1:9876
 
-.PHONY: test figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
+.PHONY: test test-fast figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
 
 venv: $(DEV)
 
@@ -47,6 +47,10 @@ $(BENCH): $(DEV)
 
 test: $(DEV)
 	$(PY) -m pytest -q
+
+# The tests not marked slow (pytest -m "not slow"): under a minute.
+test-fast: $(DEV)
+	$(PY) -m pytest -q -m "not slow"
 
 lint: $(DEV)
 	$(PY) -m ruff check rskills experiments tests
@@ -98,7 +102,7 @@ play: | $(DEV)
 # run's replay.rrd, SAVE=name.rrd into the run's directory, SAVE=dir/name.rrd there.
 replay: | $(DEV)
 	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=1|name.rrd|path/name.rrd] [RERUN_ADDR=host:port]" >&2; exit 2; }
-	$(PY) -m rskills.logs.replay $(RUN) $(if $(SAVE),--save $(filter-out 1,$(SAVE))) --addr $(RERUN_ADDR)
+	$(PY) -m experiments.replay $(RUN) $(if $(SAVE),--save $(filter-out 1,$(SAVE))) --addr $(RERUN_ADDR)
 
 bench: $(BENCH)
 	$(PY) -m rskills.bench

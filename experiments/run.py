@@ -9,7 +9,7 @@ with code 1, having written nothing. The run writes ``log.mcap`` (and ``config.y
 ``status`` holds ``running`` while the run goes, then ``complete``, ``interrupted: <signal>`` (Ctrl-C or SIGTERM:
 the log is finished and readable) or ``failed: <error>``. A rerun in a directory whose run did not complete says
 what it does: runs of the kinds in :data:`RESUMABLE` with ``experiment.resume`` (the default) resume (a finished
-run, ``done``, is skipped; an interrupted one continues from its last completed epoch, :mod:`experiments.checkpoint`);
+run, ``done``, is skipped; an interrupted one continues from its last completed epoch, :mod:`rskills.logs.resume`);
 the others are redone from the start.
 """
 
@@ -28,9 +28,11 @@ import numpy as np
 from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
-from experiments import checkpoint, imitation, learning, schema, striker, tracking, validate
+from experiments import imitation, learning, schema, striker, tracking, validate
 from rskills.logs import Recorder
-from rskills.sim.robots import RobotSpec
+from rskills.logs.resume import CountingRecorder, RunDirectory
+from rskills.sim.spec import RobotSpec
+from rskills.sim.world import scene_boxes
 
 log = logging.getLogger(__name__)
 
@@ -43,7 +45,8 @@ RUNNERS: dict[str, Callable[[DictConfig, Recorder, np.random.Generator], None]] 
 }
 assert set(RUNNERS) == set(validate.KINDS), "every experiment kind has a runner and a schema"
 RESUMABLE = frozenset({"striker"})
-"""Kinds whose runner checkpoints every epoch: it takes a ``checkpoint.RunDirectory`` as a fourth argument."""
+"""Kinds whose runner checkpoints every epoch: it takes a ``rskills.logs.resume.RunDirectory`` as a fourth
+argument."""
 STATUS = "status"
 """The run directory's status file (module docstring)."""
 
@@ -110,7 +113,8 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     check_config(cfg)
     path = out_dir / "log.mcap"
     previous = _previous_status(out_dir)
-    run_dir = checkpoint.RunDirectory(out_dir, cfg) if kind in RESUMABLE else None
+    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
+    run_dir = RunDirectory(out_dir, resolved) if kind in RESUMABLE else None
     if run_dir is not None:
         if not cfg.experiment.resume:
             run_dir.clear()
@@ -134,13 +138,13 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     status = out_dir / STATUS
     status.write_text("running\n")
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
-    resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
-    recorder = Recorder if run_dir is None else checkpoint.CountingRecorder
+    recorder = Recorder if run_dir is None else CountingRecorder
     try:
         with interrupts_stop_the_run(), \
                 recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
                          rerun=cfg.logging.rerun.value, rerun_addr=cfg.logging.rerun_addr,
-                         chunk_size=cfg.logging.chunk_size, compression=str(cfg.logging.compression)) as rec:
+                         chunk_size=cfg.logging.chunk_size, compression=str(cfg.logging.compression),
+                         scene=scene_boxes()) as rec:
             if run_dir is None:
                 RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
             else:

@@ -42,13 +42,15 @@ StudyScheme = choices("StudyScheme", ("full", *SCHEMES))
 StudyTask = choices("StudyTask", ("toy1d", "synthetic6d"))
 """``experiment.tasks`` of the sparsification study (``rskills.learning.tasks``)."""
 Gate = choices("Gate", ("chi2", "thesis", "none"))
-"""The EKF's validation gate by name (``experiments.tracking.GATES``)."""
+"""The EKF's validation gate by name (``rskills.skill.state.GATES``)."""
 StateSource = choices("StateSource", ("launch", "ekf"))
-"""``experiment.state_source`` of the striker (``experiments.decision.SOURCES``)."""
+"""``experiment.state_source`` of the striker (``experiments.striker.SOURCES``)."""
 Kernel = choices("Kernel", ("thesis", "launch"))
-"""``experiment.kernel`` of the striker (``experiments.striker.KERNELS``)."""
+"""``experiment.kernel`` of the striker (``rskills.skill.policy.KERNELS``)."""
 DemoSelection = choices("DemoSelection", ("spread", "random"))
-"""``experiment.demo_selection`` of the striker (``experiments.striker.DEMO_SELECTIONS``)."""
+"""``experiment.demo_selection`` of the striker (``rskills.skill.demonstrations.SELECTIONS``)."""
+Backend = choices("Backend", ("fast", "composer"))
+"""``experiment.backend`` of the striker: its trials on the raw-MuJoCo path or through dm_env (same records)."""
 LearnerName = choices("LearnerName", ("crkr",))
 TrackerName = choices("TrackerName", ("ekf",))
 
@@ -211,7 +213,7 @@ class LearnerConfig:
 
 @dataclass
 class TrackerConfig:
-    """The ball EKF of Section VIII (reference-values.md §1); the gate and R are chosen per experiment."""
+    """The ball EKF of Section VIII (docs/reference-values.md §1); the gate and R are chosen per experiment."""
 
     name: TrackerName = TrackerName.ekf
     rate_hz: float = ranged(120.0, gt=0.0, why="Hz, the model's step rate")
@@ -286,7 +288,7 @@ class CrKRToyExperiment:
     """The 1-D CrKR toy of Fig. 2: learn γ(s) = tri(ω s) = asin(sin(ω s)) from a demonstration and exploration.
 
     The thesis's code gives the target asin(sin(x)), the cost 10 (tri(s) - γ)², λ = 1 and a unit-variance
-    kernel of squared length-scale 0.5 (reference-values.md §1). With ω = 2π the figure's axis s ∈ [0, 1] is one
+    kernel of squared length-scale 0.5 (docs/reference-values.md §1). With ω = 2π the figure's axis s ∈ [0, 1] is one
     period of the triangle, x = ω s ∈ [0, 2π], and the kernel's length-scale applies in x.
     """
 
@@ -350,14 +352,14 @@ class StrikerExperiment:
     """The table-tennis learning loop (Section VII, Fig. 9): CrKR maps the ball's state to the 13-D hitting goal.
 
     ``demonstrations`` successful scripted strikes start CrKR (``demo_selection`` "spread": the first throws of a
-    farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.sim.striker.spread_order`; "random": the
+    farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.skill.strike.spread_order`; "random": the
     throws as drawn); each epoch has ``train_throws`` exploration
     throws (only successful ones are added) and then the fixed test set of ``test_throws`` throws (mean policy).
     ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
     kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
     from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
     after the ball's first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and
-    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see ``experiments/decision.py``.
+    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see :mod:`rskills.skill.state`.
     """
 
     name: str = MISSING
@@ -382,6 +384,7 @@ class StrikerExperiment:
     record_trials: int = ranged(0, ge=0, why="record every n-th trial; 0: none")
     record_every: int = ranged(1, ge=1, why="keep every k-th sample of a recorded trajectory")
     resume: bool = True  # continue an interrupted run from its last completed epoch; skip a finished one
+    backend: Backend = Backend.fast  # trials on the raw-MuJoCo simulator or through dm_env ("composer"): same records
 
 
 @dataclass

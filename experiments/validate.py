@@ -31,11 +31,11 @@ from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, ListConfig, OmegaConf
 
 from experiments import schema
-from experiments.decision import MIN_FRAMES
 from rskills.logs import viewer
 from rskills.sim import robots
 from rskills.sim.robots import RobotSpec
 from rskills.sim.world import CAMERA_RATE
+from rskills.skill.state import MIN_FRAMES
 
 KINDS: dict[str, type] = {
     "imitation": schema.ImitationExperiment,

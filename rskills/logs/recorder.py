@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any, Literal, Self
 
 import numpy as np
+import rerun as rr
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
@@ -22,6 +23,7 @@ from . import viewer
 from .errors import LogError
 from .foxglove import scene_update
 from .provenance import provenance
+from .rerun_view import RerunView
 from .schema import SCHEMA_NAME, schema_bytes
 
 TYPE_KEY = "rskills.type"  # channel metadata key naming the record type
@@ -83,6 +85,8 @@ class Recorder:
         ``"host:port"`` of the live viewer; the default listens on this machine only (127.0.0.1).
     rrd_path : str or Path, optional
         Rerun file for ``rerun="file"``; default ``path`` with suffix ``.rrd``.
+    scene : dict, optional
+        Static boxes the Rerun view draws (:class:`~rskills.logs.rerun_view.RerunView`).
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
     compression : {"lz4", "zstd", "none"}
@@ -94,7 +98,7 @@ class Recorder:
     def __init__(self, path: str | Path, *, experiment: str, config: Mapping[str, Any], seed: int,
                  rerun: Literal["off", "live", "file"] = "off", rrd_path: str | Path | None = None,
                  chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4",
-                 rerun_addr: str = viewer.DEFAULT_ADDRESS) -> None:
+                 rerun_addr: str = viewer.DEFAULT_ADDRESS, scene: dict | None = None) -> None:
         if rerun not in ("off", "live", "file"):
             raise ValueError(f"Recorder: rerun must be 'off', 'live' or 'file', got {rerun!r}")
         if compression not in COMPRESSIONS:
@@ -117,15 +121,11 @@ class Recorder:
         self._view = self._rr = None
         self.rrd_path: Path | None = None
         if rerun != "off":
-            self._start_rerun(rerun, experiment, int(seed), rrd_path, rerun_addr)
+            self._start_rerun(rerun, experiment, int(seed), rrd_path, rerun_addr, scene)
 
     # ----------------------------------------------------------------- rerun
     def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
-                     address: str) -> None:
-        import rerun as rr
-
-        from .rerun_view import RerunView
-
+                     address: str, scene: dict | None) -> None:
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":
@@ -141,7 +141,7 @@ class Recorder:
                           f"replays later: python -m rskills.logs.replay {self.path.parent})", RuntimeWarning,
                           stacklevel=3)
             return
-        self._rr, self._view = rec, RerunView(rec)
+        self._rr, self._view = rec, RerunView(rec, scene)
 
     # ----------------------------------------------------------------- core
     def _channel(self, topic: str, rtype: str) -> int:

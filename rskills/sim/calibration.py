@@ -5,8 +5,8 @@ paddle while a PD controller (with gravity compensation) holds the arm; ``calibr
 direct-form damping for a target measurement; ``table_velocity_factors`` measures what the ball tracker's bounce
 model needs (the velocity factors of a table bounce); ``fit_table_bounce`` fits the tracker's bounce model, with the
 spin the contact gives the ball and its duration, by least squares on simulated flights (``tracker.restitution``,
-``tracker.spin_lift``, ``tracker.contact_time``). They change only the ``Simulator``'s state, and ``calibrate_damping`` the pair's
-``solref`` in its model (restored afterwards).
+``tracker.spin_lift``, ``tracker.contact_time``). They change only the ``Simulator``'s state, and
+``calibrate_damping`` the pair's ``solref`` in its model (restored afterwards).
 """
 
 from __future__ import annotations
@@ -18,7 +18,8 @@ from scipy.optimize import least_squares
 
 from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import arm, world
-from rskills.sim.flight import fly_ball
+from rskills.sim.flight import fly_ball, in_play
+from rskills.sim.index import arm_element
 from rskills.sim.simulator import Simulator
 
 PADDLE_TEST_POSE = np.array([0.0, 0.6, 0.9, 0.0, 0.0, 0.0])
@@ -72,7 +73,7 @@ def paddle_restitution(sim: Simulator, speed: float, q: np.ndarray = PADDLE_TEST
     for _ in range(int(0.05 / sim.timestep)):
         relative = sim.ball_velocity() - sim.paddle_velocity()
         sim.step(hold_torques(sim, q))
-        now = "paddle" in sim.ball_contacts()
+        now = arm_element("paddle") in sim.ball_contacts()
         if now and not touching and before is None:
             before = float(relative @ normal)
         if touching and not now:
@@ -201,12 +202,10 @@ def bounce_flights(sim: Simulator, throws, duration: float = 1.2) -> list[tuple[
     flights = []
     for k, (position, velocity) in enumerate(throws):
         times, positions, velocities = fly_ball(sim, position, velocity, duration)
-        below = np.flatnonzero(positions[:, 2] < world.TABLE_HEIGHT)
-        end = below[0] if below.size else times.size
-        rising = np.flatnonzero((velocities[:end - 1, 2] < 0) & (velocities[1:end, 2] > 0))
-        if not rising.size:
+        end, bounce = in_play(positions, velocities)
+        if bounce >= end:
             raise ValueError(f"throw {k} does not bounce on the table within {duration} s")
-        flights.append((times[:end], np.hstack([positions, velocities])[:end], int(rising[0]) + 1))
+        flights.append((times[:end], np.hstack([positions, velocities])[:end], bounce))
     return flights
 
 

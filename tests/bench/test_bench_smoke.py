@@ -1,4 +1,5 @@
-"""Smoke test of ``python -m rskills.bench --quick``: the files and their keys, never the times."""
+"""``python -m rskills.bench --quick``: the files, and numbers consistent with one another (never the times'
+values: a shared machine's wall clock decides no test)."""
 
 import json
 
@@ -7,7 +8,10 @@ import pytest
 from rskills.bench.__main__ import main
 from rskills.bench.report import render_markdown
 
-TABLE_CASES = ("qpmp_equality", "qpmp_limits", "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
+pytestmark = pytest.mark.slow  # the module's fixture runs every benchmark once
+
+TABLE_CASES = ("qpmp_equality", "qpmp_limits", "qpmp_limits_hard",
+               "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
                "sim_trial")
 """Cases with a speed goal from the issues; the others (hitting_dmp, crkr_add_per_output, anms_incremental, the
 imitation-trial logging rows) are
@@ -39,6 +43,27 @@ def test_json_has_machine_and_every_case(quick_run):
         assert all(isinstance(target["met"], bool) for target in case["targets"]), name
 
 
+def test_times_ratios_and_verdicts_agree_with_one_another(quick_run):
+    """Every time is a positive duration with min <= median; every speed-up is baseline / ours; every target's
+    verdict is its comparison of the measured value with the threshold it states."""
+    results, _ = quick_run
+    for name in TABLE_CASES:
+        case = results["cases"][name]
+        ours = case["ours"]
+        difference = any(b.get("ratio_kind") == "fraction" for b in case["baselines"].values())
+        if not difference:  # logging's cost is a difference of two timings: the machine's noise can make it < 0
+            assert 0 < ours["seconds_min"] <= ours["seconds_median"] and ours["repeats"] >= 1, name
+        for baseline in case["baselines"].values():
+            if "speedup_median" in baseline and "seconds_median" in baseline:
+                assert baseline["speedup_median"] == pytest.approx(baseline["seconds_median"] / ours["seconds_median"])
+        for target in case["targets"]:
+            if "seconds_max" in target:
+                assert target["met"] == (ours["seconds_median"] <= target["seconds_max"]), name
+            if "fraction_max" in target:  # a difference of two timings: its sign is the machine's, not checked
+                fraction = case["baselines"][target["baseline"]]["logging_fraction_of_compute"]
+                assert target["met"] == (fraction < target["fraction_max"]), name
+
+
 def test_baselines_and_ratios_are_recorded(quick_run):
     results, _ = quick_run
     cases = results["cases"]
@@ -54,6 +79,9 @@ def test_lazy_and_full_solutions_agree(quick_run):
     assert limits["agreement"]["lazy_vs_full_max_abs_dq_rad"] < 1e-6
     assert all(rounds >= 1 for rounds in limits["problem"]["lazy_rounds_per_dof"])  # active for every DOF
     assert results["cases"]["qpmp_equality"]["baselines"]["piqp_direct"]["max_abs_dw_vs_ours"] < 1e-6
+    hard = results["cases"]["qpmp_limits_hard"]
+    assert hard["agreement"]["lazy_vs_full_max_abs_dq_rad"] < 1e-6
+    assert hard["problem"]["same_outcome_as_full"] == "3 of 3"
 
 
 def test_markdown_has_the_table(quick_run):

@@ -4,8 +4,10 @@
 #   fit_table_bounce(Simulator(), zip(*Thrower().sample_many(default_rng(BOUNCE_FIT_SEED), 100)))
 # gave e_t 0.9203, e_n -0.9184, spin_lift 0.0509 1/m, contact_time 4.04 ms (rms 7.0 mm of the predictions through
 # the bounce against 8.3 mm for the best spinless, instantaneous bounce; what remains is the simulator's scatter of
-# the normal restitution over where in a step the contact begins). tests/sim/test_bounce_fit.py checks the values
-# on held-out throws. bounce_std is extra velocity noise at a bounce (0 = the thesis's model).
+# the normal restitution over where in a step the contact begins). tests/experiments/test_config.py checks these
+# values on 20 held-out throws (the fixed test set); tests/sim/test_bounce_fit.py the fit itself. bounce_std is extra
+# velocity noise at a bounce (0 = the thesis's model); process_noise 3e-4 and bounce_std 0.05 were chosen on
+# validation runs of seed 101 (README, "Choices, judged on validation throws").
 defaults:
   - tracker_schema
   - _self_

@@ -17,7 +17,8 @@ def tracker_settings(tracker: DictConfig) -> TrackerSettings:
     """The library's tracker parameters of a ``tracker`` config node."""
     return TrackerSettings(rate_hz=tracker.rate_hz, process_noise=tracker.process_noise,
                            max_rejections=tracker.max_rejections, restitution=tuple(tracker.restitution),
-                           bounce_std=tracker.bounce_std)
+                           bounce_std=tracker.bounce_std, spin_lift=tracker.spin_lift,
+                           contact_time=tracker.contact_time)
 
 
 def run(cfg: DictConfig, rec, rng: np.random.Generator) -> None:

@@ -54,23 +54,34 @@ class TrackerSettings:
     max_rejections : int
         Consecutive gated-out measurements before the filter resets.
     restitution : (3,) tuple of float
-        The table's velocity factors at a bounce (measured on the simulator).
+        The table's velocity factors at a bounce (fitted on the simulator with ``spin_lift`` and ``contact_time``:
+        :func:`rskills.sim.calibration.fit_table_bounce`).
     bounce_std : float
         Extra velocity noise at a bounce [m/s].
+    spin_lift : float
+        κ [1/m] of the Magnus lift a bounce gives the ball (``ball_model.Table.spin_lift``).
+    contact_time : float
+        How long a bounce lasts [s] (``ball_model.Table.contact_time``).
+
+    The defaults are ``conf/tracker/ekf.yaml``'s.
     """
 
     rate_hz: float = 120.0
-    process_noise: float = 1e-3
+    process_noise: float = 3e-4
     max_rejections: int = 4
-    restitution: tuple[float, ...] = field(default=(0.92, 0.92, -0.905))
-    bounce_std: float = 0.1
+    restitution: tuple[float, ...] = field(default=(0.92, 0.92, -0.918))
+    bounce_std: float = 0.05
+    spin_lift: float = 0.0509
+    contact_time: float = 0.00404
 
 
-def tracker_table(restitution) -> Table:
-    """The simulator's table in the tracker's (robot) frame, with velocity factors ``restitution`` (3,)."""
+def tracker_table(restitution, spin_lift: float = 0.0, contact_time: float = 0.0) -> Table:
+    """The simulator's table in the tracker's (robot) frame, with velocity factors ``restitution`` (3,), the spin
+    lift κ [1/m] and the contact time [s] of a bounce (``ball_model.Table``)."""
     x = (TABLE_CENTRE_X - TABLE_WIDTH / 2, TABLE_CENTRE_X + TABLE_WIDTH / 2)
     y = (TABLE_END_Y - TABLE_LENGTH, TABLE_END_Y)
-    return Table(height=TABLE_HEIGHT - BASE_POSITION[2], x_limits=x, y_limits=y, restitution=tuple(restitution))
+    return Table(height=TABLE_HEIGHT - BASE_POSITION[2], x_limits=x, y_limits=y, restitution=tuple(restitution),
+                 spin_lift=spin_lift, contact_time=contact_time)
 
 
 def tracker_factory(tracker: TrackerSettings, gate: str, noise: float):
@@ -83,7 +94,8 @@ def tracker_factory(tracker: TrackerSettings, gate: str, noise: float):
     """
     if gate not in GATES:
         raise ValueError(f"the tracker's gate must be one of {list(GATES)}, got {gate!r}")
-    return partial(BallEKF, table=tracker_table(tracker.restitution), gate=GATES[gate], measurement_std=noise,
+    table = tracker_table(tracker.restitution, tracker.spin_lift, tracker.contact_time)
+    return partial(BallEKF, table=table, gate=GATES[gate], measurement_std=noise,
                    process_std=tracker.process_noise, max_rejections=tracker.max_rejections,
                    bounce_std=tracker.bounce_std, dt=1.0 / tracker.rate_hz)
 

@@ -135,6 +135,20 @@ def test_initialisation_discards_an_outlier_in_its_window():
     assert np.abs(result.states[-1, :3] - truth[-1, :3]).max() < 5e-3
 
 
+@pytest.mark.parametrize("frames", [(3, 4), (0, 1), (1, 3)])
+@pytest.mark.parametrize("offset", [[0.0, 0.0, 0.3], [0.1, 0.1, 0.1]])
+def test_initialisation_discards_two_outliers_in_its_window(frames, offset):
+    """Two outliers can drag the line so that a good measurement is the worst (two neighbours moved alike); when
+    only the worst was discarded, both outliers stayed in the window and the tracker never initialised (found at
+    10 % outliers in the tracking study: frames 3 and 4 of a throw)."""
+    t, truth, z = straight_stream(30)
+    z[list(frames)] += offset
+    result = track_offline(t, z, lambda: BallEKF(table=None))
+    assert result.rejected[list(frames)].all() and not result.accepted[list(frames)].any()
+    assert result.accepted[8:].all()
+    assert np.abs(result.states[-1, :3] - truth[-1, :3]).max() < 5e-3
+
+
 def test_thesis_initial_covariance_option():
     ekf, t, truth = tracking_filter(60, initial_covariance=1e5**2)
     assert np.abs(ekf.state[:3] - truth[-1, :3]).max() < 5e-3
@@ -237,3 +251,30 @@ def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
     assert np.trace(noisy.covariance[3:, 3:]) > np.trace(plain.covariance[3:, 3:])
     with pytest.raises(ValueError, match="bounce_std"):
         BallEKF(bounce_std=-1.0)
+
+
+@pytest.mark.parametrize("spin_lift", [0.0, 0.01])
+def test_predict_ahead_covariance_equals_the_filters_own_after_a_bounce(spin_lift):
+    """The look-ahead propagates the covariance as the filter does through a bounce (bounce noise included) and
+    carries the lift the bounce gives: predicting 0.4 s ahead, then letting the filter run that long on dropouts,
+    gives the same state and covariance."""
+    from dataclasses import replace
+
+    table = replace(TABLE, spin_lift=spin_lift)
+    dense, truth, rec = synthetic_throw(np.random.default_rng(3), outlier_probability=0.0)
+    bounce = int(np.argmax(np.diff(np.sign(truth[:, 5])) > 0)) + 1
+    start = bounce - 20  # 1/6 s before the bounce
+    ekf = BallEKF(table=table, bounce_std=0.1)
+    for t, z in zip(rec.times[:start], rec.positions[:start]):
+        ekf.update(t, z)
+    times, positions, covariances = ekf.predict_ahead(48 / 120)
+    for t in dense[start:start + 48]:
+        ekf.update(t, np.full(3, np.nan))
+    assert ekf.time == pytest.approx(times[-1])
+    assert (ekf.lift != 0).any() == (spin_lift > 0)  # the filter passed the bounce and took its spin
+    np.testing.assert_allclose(positions[-1], ekf.state[:3], atol=1e-9)
+    np.testing.assert_allclose(covariances[-1], ekf.covariance[:3, :3], rtol=1e-9, atol=1e-15)
+    without = BallEKF(table=table, bounce_std=0.0)
+    for t, z in zip(rec.times[:start], rec.positions[:start]):
+        without.update(t, z)
+    assert np.trace(covariances[-1]) > 1.2 * np.trace(without.predict_ahead(48 / 120)[2][-1])  # the noise counts

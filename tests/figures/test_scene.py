@@ -40,7 +40,7 @@ def test_a_small_render_has_its_shape_is_deterministic_and_matches_the_reference
 def test_the_pose_moves_the_arm_and_the_ball():
     scene = sc.Scene(BIOROB)
     scene.pose(np.array(BIOROB.home), BALL)
-    np.testing.assert_allclose(scene.data.xpos[scene.model.body("ball").id], BALL)
+    np.testing.assert_allclose(scene.data.geom_xpos[scene.index.ball_geom], BALL)
     paddle = scene.site("paddle_centre")
     q = np.array(BIOROB.home) + 0.3
     scene.pose(q)

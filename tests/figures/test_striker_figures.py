@@ -12,7 +12,8 @@ from rskills.figures.trials import last_test_trial, pick_trial, recorded_indices
 
 def test_a_recorded_trial_is_read_back_from_its_records(play_run):
     trials = play_run.trials()
-    assert recorded_indices(play_run) == [r.index for r in trials if r.outcome["executed"]]
+    recorded = [r.index for r in play_run.read("/trial/outcome") if r.outcome["executed"]]
+    assert recorded_indices(play_run) == recorded and len(recorded) < len(trials)  # play records some trials
     index = pick_trial(play_run)
     chosen = next(r for r in trials if r.index == index)
     assert chosen.outcome["test"] and chosen.outcome["success"] and chosen.outcome["epoch"] == 1

@@ -6,6 +6,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 DEV    := $(VENV)/.installed-dev
 BENCH  := $(VENV)/.installed-bench
+RAY    := $(VENV)/.installed-ray
 
 # One BLAS/OpenMP thread per process: sweeps run one process per core.
 export OMP_NUM_THREADS      := 1
@@ -29,7 +30,7 @@ SEEDS    ?= 0,1,2,3,4
 RUN ?=
 SAVE ?=
 
-.PHONY: test figures $(FIGURES) $(STUDIES) sweep play replay bench clean-results venv lint
+.PHONY: test test-ray figures $(FIGURES) $(STUDIES) sweep play replay bench bench-sweep clean-results venv lint
 
 venv: $(DEV)
 
@@ -43,8 +44,17 @@ $(BENCH): $(DEV)
 	$(PY) -m pip install --quiet -e '.[dev,bench]'
 	touch $@
 
+# The ray extra (hydra-ray-launcher, Ray): for `LAUNCHER=ray`, `make test-ray` and `make bench-sweep`.
+$(RAY): $(DEV)
+	$(PY) -m pip install --quiet -e '.[dev,ray]'
+	touch $@
+
 test: $(DEV)
 	$(PY) -m pytest -q
+
+# The Ray launcher's tests (left out of `make test`: they need the ray extra).
+test-ray: $(RAY)
+	$(PY) -m pytest -q -m ray
 
 lint: $(DEV)
 	$(PY) -m ruff check rskills experiments tests
@@ -70,15 +80,17 @@ $(FIGURES) $(STUDIES): %: $(FIGDIR)/%.png
 figures: $(FIGURES) $(STUDIES)
 	@echo "figures in $(FIGDIR)/"
 
-# Sweeps (4 lambdas x 5 seeds), one process per core with the joblib launcher: Fig. 9 (the striker in the
-# simulator, `make sweep`) and the lambda study of CrKR on the 6-D synthetic task. If a Fig. 9 job fails, rerunning
-# the target resumes the sweep: finished jobs are skipped, interrupted ones continue from their last epoch
-# (experiment.resume, see README).
+# Sweeps (4 lambdas x 5 seeds), one process per core with the joblib launcher (LAUNCHER=ray, submitit_local,
+# submitit_slurm: README, "Sweeps"): Fig. 9 (the striker in the simulator, `make sweep`) and the lambda study of
+# CrKR on the 6-D synthetic task. If a Fig. 9 job fails, rerunning the target resumes the sweep: finished jobs are
+# skipped, interrupted ones continue from their last epoch (experiment.resume, see README). Whatever the jobs'
+# outcome, the sweep's summary.csv lists them (finished, interrupted, missing).
 SWEEP_STAMPS := $(SWEEPS:%=$(RUNS)/%/sweep/done)
 
-$(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV)
+$(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV) $(if $(filter ray,$(LAUNCHER)),$(RAY))
 	$(PY) -m experiments.run -m experiment=$* learner.lam=$(LAMBDAS) seed=$(SEEDS) \
-		hydra/launcher=$(LAUNCHER) logging.progress=false
+		hydra/launcher=$(LAUNCHER) logging.progress=false; status=$$?; \
+		$(PY) -m rskills.figures.sweep_summary $(RUNS)/$*/sweep; exit $$status
 	touch $@
 
 sweep: $(RUNS)/fig9/sweep/done
@@ -98,6 +110,11 @@ replay: | $(DEV)
 
 bench: $(BENCH)
 	$(PY) -m rskills.bench
+
+# The launchers' own overhead on a 20-job sweep (joblib, Ray, submitit_local on 2 workers) and the cost of a
+# Fig. 9 trial: results/bench/sweep.md.
+bench-sweep: $(RAY)
+	$(PY) -m rskills.bench.sweep_bench
 
 clean-results:
 	rm -rf $(RUNS) $(FIGDIR)/*.png $(FIGDIR)/*.pdf results/bench/*.json results/bench/*.md

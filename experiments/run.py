@@ -20,6 +20,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from experiments import checkpoint, decision, imitation, learning, schema, striker, tracking
+from hydra_plugins.rskills_launchers import config as launchers
 from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES
 from rskills.logs import Recorder
@@ -45,6 +46,7 @@ ONE_JOINT_KINDS = frozenset({"imitation"})
 """Kinds that plan a single joint."""
 
 schema.register()
+launchers.register()
 
 
 def check_config(cfg: DictConfig) -> RobotSpec:

@@ -1,7 +1,8 @@
 """Fig. 9: the test success rate per epoch of the learning loop, mean and spread over seeds, for each λ.
 
 Panels: success (the thesis's rule: hit, next bounce on the table moving away), returns (successes on the far half;
-logs from before this rule was recorded leave the panel empty) and hits.
+logs from before this rule was recorded leave the panel empty) and hits. Only finished runs are drawn; the figure
+names the sweep's runs left out, unfinished or missing (:func:`~rskills.figures.sweep_summary.left_out`).
 """
 
 from __future__ import annotations
@@ -12,17 +13,15 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
+from rskills.figures.sweep_summary import left_out
 from rskills.logs import LogReader
 
 
 def draw(readers: list[LogReader]) -> Figure:
+    readers, excluded = left_out(readers)
     runs: dict[float, list] = defaultdict(list)
-    unfinished: dict[float, int] = defaultdict(int)
     for reader in readers:
-        epochs = [m.values for m in reader.read("/epoch")]
-        lam = reader.config()["learner"]["lam"]
-        runs[lam].append(epochs)
-        unfinished[lam] += reader.metadata().get("run_end", {}).get("status") != "complete"
+        runs[reader.config()["learner"]["lam"]].append([m.values for m in reader.read("/epoch")])
     fig, (success, returns, hits) = plt.subplots(1, 3, figsize=(16, 4.5), sharey=True)
     panels = ((success, "test_success_rate"), (returns, "test_return_rate"), (hits, "test_hit_rate"))
     for lam in sorted(runs):
@@ -33,8 +32,7 @@ def draw(readers: list[LogReader]) -> Figure:
                 continue
             rates = np.array([[e[key] for e in epochs[:length]] for epochs in runs[lam]])
             mean, spread = rates.mean(axis=0), rates.std(axis=0)
-            note = f", {unfinished[lam]} unfinished: curve to epoch {epoch[-1]}" if unfinished[lam] else ""
-            line, = ax.plot(epoch, mean, marker="o", ms=3, label=f"λ = {lam:g} ({len(rates)} runs{note})")
+            line, = ax.plot(epoch, mean, marker="o", ms=3, label=f"λ = {lam:g} ({len(rates)} runs)")
             ax.fill_between(epoch, mean - spread, mean + spread, color=line.get_color(), alpha=0.15, lw=0)
     titles = ("test success rate (on the table, moving away)", "test return rate (on the far half)", "test hit rate")
     for ax, title in zip((success, returns, hits), titles, strict=True):
@@ -45,6 +43,10 @@ def draw(readers: list[LogReader]) -> Figure:
     success.axhline(0.78, color="k", ls="--", lw=0.8, label="thesis: 78 %")
     success.set_ylabel("fraction of the 50 test throws")
     success.legend(frameon=False, fontsize=8)
-    fig.suptitle("Fig. 9 — learning to return thrown balls: CrKR + QPMP in the simulator (mean ± std over seeds)")
+    fig.suptitle("Fig. 9 — learning to return thrown balls: CrKR + QPMP in the simulator (mean ± std over seeds"
+                 f" of the {len(readers)} finished runs)")
     fig.tight_layout()
+    if excluded:
+        fig.subplots_adjust(bottom=0.2)
+        fig.text(0.01, 0.01, f"not drawn, {len(excluded)} runs: " + "; ".join(excluded), fontsize=7, wrap=True)
     return fig

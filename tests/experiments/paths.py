@@ -14,8 +14,10 @@ def compose(*overrides: str, hydra: bool = False):
     from hydra.core.global_hydra import GlobalHydra
 
     from experiments import schema
+    from hydra_plugins.rskills_launchers import config as launchers
 
     schema.register()
+    launchers.register()
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):

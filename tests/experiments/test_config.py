@@ -19,10 +19,22 @@ def test_every_experiment_config_composes(compose_config, experiment):
     assert cfg.experiment.name == experiment
 
 
-@pytest.mark.parametrize("launcher", ["basic", "joblib", "slurm", "ray"])
+@pytest.mark.parametrize("launcher", ["basic", "joblib", "submitit_local", "submitit_slurm", "ray"])
 def test_launchers_compose_without_a_cluster(compose_config, launcher):
     cfg = compose_config("experiment=fig4", f"hydra/launcher={launcher}", hydra=True)
     assert "_target_" in cfg.hydra.launcher
+
+
+def test_the_cluster_launchers_take_one_cpu_and_one_thread_per_job(compose_config):
+    slurm = compose_config("hydra/launcher=submitit_slurm", "hydra.launcher.partition=short",
+                           "hydra.launcher.timeout_min=30", "hydra.launcher.mem_gb=8", hydra=True).hydra.launcher
+    assert slurm._target_.startswith("hydra_plugins.rskills_launchers.")
+    assert (slurm.partition, slurm.timeout_min, slurm.cpus_per_task, slurm.mem_gb) == ("short", 30, 1, 8)
+    assert "export OMP_NUM_THREADS=1" in slurm.setup and slurm.max_num_timeout > 0
+    ray = compose_config("hydra/launcher=ray", hydra=True).hydra.launcher
+    assert ray.address is None and ray.remote.num_cpus == 1 and ray.env.OMP_NUM_THREADS == "1"
+    with pytest.raises(ConfigCompositionException):
+        compose_config("hydra/launcher=ray", "hydra.launcher.adress=x", hydra=True)  # a typo is refused
 
 
 def test_runs_go_under_results_runs(compose_config):

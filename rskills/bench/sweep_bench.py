@@ -1,0 +1,148 @@
+"""``python -m rskills.bench.sweep_bench [--launchers joblib,ray,submitit_local] [--workers 2] [--out DIR]``: the
+launchers' own overhead on one sweep, and the cost of a Fig. 9 trial (``make bench-sweep``).
+
+Each launcher runs the same 20-job Fig. 9 sweep (4 λ × 5 seeds, each job 2 epochs of a few throws: small, so that
+the three sweeps fit in minutes) into a fresh directory, through the CLI (``python -m experiments.run -m``), on
+``--workers`` workers. Measured: the sweep's wall time W around the CLI call, and each job's own time T_i (its
+log's wall clock from start to end, :mod:`rskills.figures.sweep_summary`). The launcher's overhead is
+W − ΣT_i / workers: starting the driver, the workers and the jobs' processes, importing, passing configs and
+results, idle workers. Then one whole Fig. 9 job (25 epochs of 50 + 50 throws, λ = 1, seed 0) gives the cost of a
+trial, from which the wall time of a larger sweep is estimated (:func:`estimate`).
+
+Writes ``sweep.json`` (every number) and ``sweep.md`` (the tables) to ``DIR`` (default ``results/bench``). Wall
+times on a shared machine are noisy; the overhead is a difference of two of them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from rskills.figures.sweep_summary import FINISHED, summarize
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_OUT = REPO_ROOT / "results" / "bench"
+SMALL_JOB = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
+             "logging.progress=false")
+SWEEP = ("learner.lam=0.01,0.1,1.0,2.0", "seed=0,1,2,3,4")
+LAUNCHERS = {
+    "joblib": lambda workers: ("hydra/launcher=joblib", f"hydra.launcher.n_jobs={workers}"),
+    "ray": lambda workers: ("hydra/launcher=ray", f"hydra.launcher.local.num_cpus={workers}"),
+    "submitit_local": lambda workers: ("hydra/launcher=submitit_local",
+                                       f"hydra.launcher.array_parallelism={workers}"),
+}
+FULL_JOB = ("experiment=fig9", "learner.lam=1.0", "seed=0", "logging.progress=false")
+"""A whole Fig. 9 job (its config's 25 epochs of 50 exploration and 50 test throws, recording as in the sweep)."""
+SCALES = (1, 8, 64)
+"""Core counts of the estimate."""
+
+
+def run_sweep(out: Path, overrides: tuple[str, ...]) -> float:
+    """Run ``python -m experiments.run -m OVERRIDES`` into ``out``; returns its wall time [s]."""
+    command = [sys.executable, "-m", "experiments.run", "-m", *overrides, f"hydra.sweep.dir={out}"]
+    start = time.perf_counter()
+    result = subprocess.run(command, cwd=REPO_ROOT, capture_output=True, text=True, check=False)
+    elapsed = time.perf_counter() - start
+    if result.returncode != 0:
+        raise RuntimeError(f"sweep {' '.join(overrides)} failed:\n{result.stderr[-3000:]}")
+    return elapsed
+
+
+def measure_launcher(launcher: str, workers: int, root: Path) -> dict[str, Any]:
+    """The 20-job sweep on ``launcher``: wall time, the jobs' summed time, the overhead (module docstring)."""
+    out = root / launcher
+    wall = run_sweep(out, (*SMALL_JOB, *SWEEP, *LAUNCHERS[launcher](workers)))
+    rows = summarize(out)
+    if not rows or any(row.status != FINISHED for row in rows):
+        raise RuntimeError(f"{launcher}: not every job finished: {[(row.job, row.status) for row in rows]}")
+    jobs = sum(row.wall_time_s for row in rows)
+    overhead = wall - jobs / workers
+    return {"launcher": launcher, "workers": workers, "jobs": len(rows), "trials": sum(row.trials for row in rows),
+            "wall_s": wall, "job_seconds": jobs, "overhead_s": overhead, "overhead_per_job_s": overhead / len(rows)}
+
+
+def measure_trial(root: Path) -> dict[str, Any]:
+    """One whole Fig. 9 job with the basic launcher: its time, trials and seconds per trial."""
+    out = root / "full"
+    wall = run_sweep(out, FULL_JOB)
+    (row,) = summarize(out)
+    return {"job_wall_s": wall, "job_seconds": row.wall_time_s, "trials": row.trials,
+            "seconds_per_trial": row.wall_time_s / row.trials}
+
+
+def estimate(seconds_per_trial: float, trials_per_job: int, jobs: int, cores: int,
+             overhead_per_job_s: float) -> float:
+    """Wall time [s] of ``jobs`` equal jobs on ``cores`` single-threaded workers: ⌈jobs / cores⌉ rounds of a
+    job's time (its trials and the launcher's overhead per job)."""
+    return math.ceil(jobs / cores) * (trials_per_job * seconds_per_trial + overhead_per_job_s)
+
+
+def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: int) -> str:
+    lines = ["# Sweep launchers: overhead on 2 cores", "",
+             f"The same {launchers[0]['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}, each job "
+             f"`{' '.join(SMALL_JOB[1:4])}`) on {launchers[0]['workers']} workers. Overhead = wall − Σ job time / "
+             "workers (module `rskills.bench.sweep_bench`). Wall times on a shared machine: noisy.", "",
+             "| launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs joblib |",
+             "|---|---:|---:|---:|---:|---:|"]
+    base = next((m["wall_s"] for m in launchers if m["launcher"] == "joblib"), None)
+    for m in launchers:
+        ratio = f"{m['wall_s'] / base - 1:+.0%}" if base else "–"
+        lines.append(f"| {m['launcher']} | {m['wall_s']:.1f} | {m['job_seconds']:.1f} | {m['overhead_s']:.1f} | "
+                     f"{m['overhead_per_job_s']:.2f} | {ratio} |")
+    if trial is not None:
+        per_job = {m["launcher"]: m["overhead_per_job_s"] for m in launchers}
+        overhead = max(per_job.get("joblib", 0.0), 0.0)
+        lines += ["", f"# A Fig. 9 trial: {trial['seconds_per_trial'] * 1e3:.1f} ms",
+                  "", f"One whole Fig. 9 job (`{' '.join(FULL_JOB[1:3])}`): {trial['trials']} trials in "
+                  f"{trial['job_seconds']:.1f} s of its own time ({trial['job_wall_s']:.1f} s with the process's "
+                  "start-up).", "",
+                  f"Estimated wall time of a 10× larger sweep ({jobs} jobs of {trial['trials']} trials; "
+                  f"+{overhead:.2f} s per job, joblib's measured overhead):", "",
+                  "| cores | estimate |", "|---:|---:|"]
+        for cores in SCALES:
+            seconds = estimate(trial["seconds_per_trial"], trial["trials"], jobs, cores, overhead)
+            lines.append(f"| {cores} | {seconds / 60:.1f} min |")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rskills.bench.sweep_bench", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--launchers", default=",".join(LAUNCHERS), help="comma-separated, of " + ", ".join(LAUNCHERS))
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--no-trial", action="store_true", help="skip the whole Fig. 9 job")
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
+    args = parser.parse_args(argv)
+    unknown = sorted(set(args.launchers.split(",")) - set(LAUNCHERS))
+    if unknown:
+        parser.error(f"unknown launchers {unknown}; known: {list(LAUNCHERS)}")
+    root = Path(tempfile.mkdtemp(prefix="sweep-bench-"))
+    try:
+        launchers = []
+        for name in args.launchers.split(","):
+            launchers.append(measure_launcher(name, args.workers, root))
+            print(f"{name}: {launchers[-1]}", flush=True)
+        trial = None if args.no_trial else measure_trial(root)
+    finally:
+        shutil.rmtree(root, ignore_errors=True)
+    jobs = 10 * 20
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "sweep.json").write_text(json.dumps(
+        {"launchers": launchers, "trial": trial, "machine": {"platform": platform.platform(),
+                                                             "python": sys.version.split()[0]}}, indent=2))
+    (args.out / "sweep.md").write_text(report(launchers, trial, jobs))
+    print(f"wrote {args.out / 'sweep.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,201 @@
+"""A sweep's runs at a glance: ``python -m rskills.figures.sweep_summary results/runs/fig9/sweep`` writes
+``summary.csv`` in the sweep directory, one row per job: λ, seed, status, final test rates, trials, wall time.
+
+A job's status:
+
+- ``finished`` — its run ended cleanly (the striker's ``done`` marker, or a log closed as complete);
+- ``interrupted`` — it has a log but did not finish (killed, failed, or still running): rerunning the sweep
+  resumes it from its last epoch (``experiment.resume``);
+- ``missing`` — the sweep asked for it (``multirun.yaml``) but it left no log: it died before it started, or the
+  sweep was stopped first.
+
+The jobs the sweep asked for are the product of its comma-separated overrides (``learner.lam=0.01,0.1 seed=0,1``)
+as ``multirun.yaml`` records them; a run is matched to a job by the values of those keys in its resolved config.
+Sweeps written with other sweep syntax (``range(...)``, ``choice(...)``) list only the runs found.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import datetime as dt
+import itertools
+import math
+import sys
+import warnings
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from rskills.logs import LogError, LogReader
+
+FINISHED, INTERRUPTED, MISSING = "finished", "interrupted", "missing"
+RATES = ("test_success_rate", "test_return_rate", "test_hit_rate")
+"""The final epoch's rates listed (``/epoch`` of a striker run)."""
+FILENAME = "summary.csv"
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    """One job of a sweep.
+
+    Attributes
+    ----------
+    job : str
+        The job's directory name (its overrides), or for a missing job its swept overrides.
+    lam, seed : float, int or None
+        ``learner.lam`` and ``seed`` (None if unknown).
+    status : str
+        ``finished``, ``interrupted`` or ``missing`` (module docstring).
+    epochs : int
+        The last epoch logged (-1: none).
+    test_success_rate, test_return_rate, test_hit_rate : float
+        That epoch's rates (NaN if none).
+    trials : int
+        Trials logged (``/trials``).
+    wall_time_s : float
+        Wall-clock seconds of the run's log, from its start to its end (a resumed run: since its last start;
+        NaN if unfinished).
+    """
+
+    job: str
+    lam: float | None
+    seed: int | None
+    status: str
+    epochs: int = -1
+    test_success_rate: float = math.nan
+    test_return_rate: float = math.nan
+    test_hit_rate: float = math.nan
+    trials: int = 0
+    wall_time_s: float = math.nan
+
+
+def _scalar(text: str) -> Any:
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError:
+        return text
+
+
+def _lookup(config: dict[str, Any], dotted: str) -> Any:
+    node: Any = config
+    for key in dotted.split("."):
+        if not isinstance(node, dict) or key not in node:
+            return None
+        node = node[key]
+    return node
+
+
+def requested_jobs(sweep_dir: Path) -> list[dict[str, Any]] | None:
+    """The swept values of every job ``multirun.yaml`` asked for, ``[{key: value}]``; None if not known."""
+    path = Path(sweep_dir) / "multirun.yaml"
+    if not path.is_file():
+        return None
+    task = (yaml.safe_load(path.read_text()) or {}).get("hydra", {}).get("overrides", {}).get("task", [])
+    swept: dict[str, list[Any]] = {}
+    for override in task:
+        key, _, value = str(override).partition("=")
+        if "(" in value:  # range(), choice(), glob(): not expanded here
+            return None
+        if "," in value and value[:1] not in "[{'\"":  # a list or a quoted string is one value
+            swept[key.lstrip("+~")] = [_scalar(v) for v in value.split(",")]
+    return [dict(zip(swept, values, strict=True)) for values in itertools.product(*swept.values())]
+
+
+def _wall_time(metadata: dict[str, dict[str, str]]) -> float:
+    try:
+        start = dt.datetime.fromisoformat(metadata["rskills"]["wall_clock_start"])
+        end = dt.datetime.fromisoformat(metadata["run_end"]["wall_clock_end"])
+    except (KeyError, ValueError):
+        return math.nan
+    return (end - start).total_seconds()
+
+
+def summarize_run(run_dir: Path) -> RunSummary | None:
+    """The summary of one run directory (None if it holds no readable log)."""
+    read = _read(run_dir)
+    return None if read is None else read[0]
+
+
+def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
+    """The summary of one run directory and its resolved config (None if it holds no readable log)."""
+    run_dir = Path(run_dir)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # an unfinished log is expected here
+            reader = LogReader(run_dir / "log.mcap")
+            epochs = [r.values for r in reader.read("/epoch")] if "/epoch" in reader.topics() else []
+            trials = len(reader.read("/trials")) if "/trials" in reader.topics() else 0
+    except (FileNotFoundError, LogError):
+        return None
+    config, metadata = reader.config(), reader.metadata()
+    closed = metadata.get("run_end", {}).get("status") == "complete"
+    finished = (run_dir / "done").exists() or (closed and not (run_dir / "checkpoint.npz").exists())
+    last = epochs[-1] if epochs else {}
+    return RunSummary(
+        job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
+        status=FINISHED if finished else INTERRUPTED, epochs=int(last.get("epoch", -1)),
+        **{rate: float(last.get(rate, math.nan)) for rate in RATES}, trials=trials,
+        wall_time_s=_wall_time(metadata) if finished else math.nan), config
+
+
+def summarize(sweep_dir: Path) -> list[RunSummary]:
+    """Every job of the sweep in ``sweep_dir``: its runs, then the requested jobs without one (``missing``)."""
+    sweep_dir = Path(sweep_dir)
+    found = [_read(d) for d in sorted(sweep_dir.iterdir()) if d.is_dir()] if sweep_dir.is_dir() else []
+    runs = [read for read in found if read is not None]
+    missing = []
+    for job in requested_jobs(sweep_dir) or []:
+        if not any(all(_lookup(config, k) == v for k, v in job.items()) for _, config in runs):
+            name = " ".join(f"{k}={v}" for k, v in job.items())
+            missing.append(RunSummary(job=name, lam=job.get("learner.lam"), seed=job.get("seed"), status=MISSING))
+    return [run for run, _ in runs] + missing
+
+
+def write_csv(rows: Iterable[RunSummary], path: Path) -> Path:
+    """Write ``rows`` to ``path`` (CSV with a header of :class:`RunSummary`'s fields); returns ``path``."""
+    rows = list(rows)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(RunSummary.__dataclass_fields__))
+        writer.writeheader()
+        writer.writerows(asdict(row) for row in rows)
+    return path
+
+
+def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
+    """The readers of finished runs, and the names of the sweep's jobs that are not among them.
+
+    A figure drawn from a sweep draws the first and names the second: the readers' unfinished runs, and the
+    requested jobs of their sweep directories (``multirun.yaml``) that have no run.
+    """
+    finished, others = [], []
+    for reader in readers:
+        run = summarize_run(reader.path.parent)
+        if run is not None and run.status == FINISHED:
+            finished.append(reader)
+        else:
+            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed} (interrupted)")
+    for sweep_dir in sorted({reader.path.parent.parent for reader in readers}):
+        others += [f"{row.job} (missing)" for row in summarize(sweep_dir) if row.status == MISSING]
+    return finished, others
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m rskills.figures.sweep_summary", description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("sweep_dir", type=Path, help="a sweep directory, e.g. results/runs/fig9/sweep")
+    args = parser.parse_args(argv)
+    rows = summarize(args.sweep_dir)
+    path = write_csv(rows, args.sweep_dir / FILENAME)
+    counts = {status: sum(row.status == status for row in rows) for status in (FINISHED, INTERRUPTED, MISSING)}
+    print(f"wrote {path}: " + ", ".join(f"{n} {status}" for status, n in counts.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

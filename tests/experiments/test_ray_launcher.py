@@ -1,0 +1,48 @@
+"""The Ray launcher (a local instance) gives the basic launcher's logs, a killed job resumes, and the instance
+listens on 127.0.0.1 only. Needs the ray extra: ``make test-ray`` (``make test`` leaves these out)."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+from paths import ROOT
+from test_launchers import check_resume, check_same_results, reference  # noqa: F401  (a fixture)
+
+pytestmark = pytest.mark.ray
+
+
+def test_ray_gives_the_basic_launchers_logs(tmp_path, reference):  # noqa: F811
+    check_same_results(tmp_path, "ray", reference)
+
+
+def test_a_job_killed_on_ray_resumes_when_the_sweep_is_rerun(tmp_path, reference):  # noqa: F811
+    check_resume(tmp_path, "ray", reference, others_finish=True)
+
+
+LISTENING = """
+import json, os, subprocess
+from omegaconf import OmegaConf
+from sweeps import _descendants
+from hydra_plugins.rskills_launchers.ray_launcher import RayLauncher
+launcher = RayLauncher(local=OmegaConf.create({"num_cpus": 1}))
+assert launcher.start()
+import ray
+try:
+    ours = _descendants(os.getpid())
+    lines = subprocess.run(["ss", "-ltnpH"], capture_output=True, text=True, check=True).stdout.splitlines()
+    print(json.dumps([line.split()[3] for line in lines if any(f"pid={pid}," in line for pid in ours)]))
+finally:
+    ray.shutdown()
+"""
+
+
+def test_a_local_ray_instance_listens_on_127_0_0_1_only():
+    result = subprocess.run([sys.executable, "-c", LISTENING], cwd=ROOT, capture_output=True, text=True,
+                            timeout=300, env={**os.environ, "PYTHONPATH": str(ROOT / "tests" / "experiments")},
+                            check=False)
+    assert result.returncode == 0, result.stderr[-3000:]
+    addresses = json.loads(result.stdout.strip().splitlines()[-1])
+    assert len(addresses) >= 3, addresses  # at least the GCS's, the raylet's and a worker's ports
+    assert all(a.startswith(("127.0.0.1:", "[::ffff:127.0.0.1]:")) for a in addresses), addresses

@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import platform
 import shutil
 import subprocess
@@ -60,6 +61,7 @@ def run_sweep(out: Path, overrides: tuple[str, ...]) -> float:
 def measure_launcher(launcher: str, workers: int, root: Path) -> dict[str, Any]:
     """The 20-job sweep on ``launcher``: wall time, the jobs' summed time, the overhead (module docstring)."""
     out = root / launcher
+    load = os.getloadavg()[0]
     wall = run_sweep(out, (*SMALL_JOB, *SWEEP, *LAUNCHERS[launcher](workers)))
     rows = summarize(out)
     if not rows or any(row.status != FINISHED for row in rows):
@@ -67,7 +69,8 @@ def measure_launcher(launcher: str, workers: int, root: Path) -> dict[str, Any]:
     jobs = sum(row.wall_time_s for row in rows)
     overhead = wall - jobs / workers
     return {"launcher": launcher, "workers": workers, "jobs": len(rows), "trials": sum(row.trials for row in rows),
-            "wall_s": wall, "job_seconds": jobs, "overhead_s": overhead, "overhead_per_job_s": overhead / len(rows)}
+            "wall_s": wall, "job_seconds": jobs, "overhead_s": overhead, "overhead_per_job_s": overhead / len(rows),
+            "load_before": load, "load_after": os.getloadavg()[0]}
 
 
 def measure_trial(root: Path) -> dict[str, Any]:
@@ -91,22 +94,24 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
              f"The same {launchers[0]['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}, each job "
              f"`{' '.join(SMALL_JOB[1:4])}`) on {launchers[0]['workers']} workers. Overhead = wall − Σ job time / "
              "workers (module `rskills.bench.sweep_bench`). Wall times on a shared machine: noisy.", "",
-             "| launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs joblib |",
-             "|---|---:|---:|---:|---:|---:|"]
-    base = next((m["wall_s"] for m in launchers if m["launcher"] == "joblib"), None)
+             "| round | launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs joblib "
+             "(same round) | load average (1 min) before, after |",
+             "|---:|---|---:|---:|---:|---:|---:|---|"]
     for m in launchers:
+        base = next((b["wall_s"] for b in launchers if b["launcher"] == "joblib" and b["round"] == m["round"]), None)
         ratio = f"{m['wall_s'] / base - 1:+.0%}" if base else "–"
-        lines.append(f"| {m['launcher']} | {m['wall_s']:.1f} | {m['job_seconds']:.1f} | {m['overhead_s']:.1f} | "
-                     f"{m['overhead_per_job_s']:.2f} | {ratio} |")
+        lines.append(f"| {m['round']} | {m['launcher']} | {m['wall_s']:.1f} | {m['job_seconds']:.1f} | "
+                     f"{m['overhead_s']:.1f} | {m['overhead_per_job_s']:.2f} | {ratio} | "
+                     f"{m['load_before']:.1f}, {m['load_after']:.1f} |")
     if trial is not None:
-        per_job = {m["launcher"]: m["overhead_per_job_s"] for m in launchers}
-        overhead = max(per_job.get("joblib", 0.0), 0.0)
+        joblib = sorted(m["overhead_per_job_s"] for m in launchers if m["launcher"] == "joblib")
+        overhead = max(joblib[len(joblib) // 2], 0.0) if joblib else 0.0
         lines += ["", f"# A Fig. 9 trial: {trial['seconds_per_trial'] * 1e3:.1f} ms",
                   "", f"One whole Fig. 9 job (`{' '.join(FULL_JOB[1:3])}`): {trial['trials']} trials in "
                   f"{trial['job_seconds']:.1f} s of its own time ({trial['job_wall_s']:.1f} s with the process's "
                   "start-up).", "",
                   f"Estimated wall time of a 10× larger sweep ({jobs} jobs of {trial['trials']} trials; "
-                  f"+{overhead:.2f} s per job, joblib's measured overhead):", "",
+                  f"+{overhead:.2f} s per job, joblib's measured overhead (median)):", "",
                   "| cores | estimate |", "|---:|---:|"]
         for cores in SCALES:
             seconds = estimate(trial["seconds_per_trial"], trial["trials"], jobs, cores, overhead)
@@ -119,6 +124,8 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--launchers", default=",".join(LAUNCHERS), help="comma-separated, of " + ", ".join(LAUNCHERS))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--repeats", type=int, default=1, help="rounds over the launchers (each round in turn, "
+                        "so that a change of the machine's load falls on all of them)")
     parser.add_argument("--no-trial", action="store_true", help="skip the whole Fig. 9 job")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = parser.parse_args(argv)
@@ -128,9 +135,10 @@ def main(argv: list[str] | None = None) -> int:
     root = Path(tempfile.mkdtemp(prefix="sweep-bench-"))
     try:
         launchers = []
-        for name in args.launchers.split(","):
-            launchers.append(measure_launcher(name, args.workers, root))
-            print(f"{name}: {launchers[-1]}", flush=True)
+        for round_ in range(args.repeats):
+            for name in args.launchers.split(","):
+                launchers.append({"round": round_, **measure_launcher(name, args.workers, root / str(round_))})
+                print(f"{name}: {launchers[-1]}", flush=True)
         trial = None if args.no_trial else measure_trial(root)
     finally:
         shutil.rmtree(root, ignore_errors=True)

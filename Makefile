@@ -57,7 +57,7 @@ test-ray: $(RAY)
 	$(PY) -m pytest -q -m ray
 
 lint: $(DEV)
-	$(PY) -m ruff check rskills experiments tests
+	$(PY) -m ruff check rskills experiments tests hydra_plugins
 
 # --- experiments and figures ------------------------------------------------------------------------
 # A run is done when its experiment exits cleanly (an interrupted run keeps its readable log.mcap but no

@@ -28,6 +28,8 @@ from rskills.learning._validation import (
     finite_vector,
     jittered_cholesky,
     non_negative,
+    positive,
+    uncertainty,
 )
 from rskills.learning.kernels import Kernel
 
@@ -147,7 +149,9 @@ class CrKR:
         One kernel shared by every output (one factorisation, one triangular solve per state for all
         outputs), or one kernel per output, as in the thesis's code (then G = ``len(kernels)``).
     lam : float
-        λ ≥ 0, the exploration/exploitation trade-off that scales the costs (Algorithm 1).
+        λ > 0, the exploration/exploitation trade-off that scales the costs (Algorithm 1). λ = 0 is refused:
+        the costs would drop out of ``K + λC``, leaving a noise-free kernel interpolation that only the jitter
+        keeps factorisable, and no longer cost-regularised.
     variance : {"thesis", "kober"}
         ``"thesis"``: ``σ² = k(s,s) - kᵀ(K + λC)⁻¹k`` as in Algorithm 1; ``"kober"`` adds ``+λ``.
     bounds : array_like, shape (G, 2), optional
@@ -158,6 +162,12 @@ class CrKR:
         (to a cap) if a factorisation fails, after which ``add`` keeps the raised value until the next ``fit``.
     n_outputs : int, optional
         G, when neither the kernels nor ``bounds`` give it and the prior is wanted before any sample.
+
+    Raises
+    ------
+    ValueError
+        Naming the argument: a ``lam`` that is not finite and > 0, a negative ``jitter``, an unknown
+        ``variance``, or inconsistent numbers of outputs.
     """
 
     def __init__(self, kernels: Kernel | Sequence[Kernel], lam: float = 0.01, variance: str = "thesis",
@@ -175,7 +185,7 @@ class CrKR:
                     raise TypeError(f"kernels[{g}] must be a Kernel, got {type(kernel).__name__}")
         if variance not in VARIANCES:
             raise ValueError(f"variance must be one of {VARIANCES}, got {variance!r}")
-        self.lam = non_negative("lam", lam)
+        self.lam = positive("lam", lam)
         self.variance = variance
         self.jitter = non_negative("jitter", jitter)
         sizes = {} if self.shared else {"one kernel per output": len(self.kernels)}
@@ -382,7 +392,7 @@ class CrKR:
         single = array.ndim == 1
         return finite_rows("states S", array[None, :] if single else array, cols=self._d), single
 
-    def predict(self, S, return_var: bool = False):
+    def predict(self, S, return_std: bool = False, return_var: bool = False):
         """CrKR mean ``γ̄(s) = k(s)ᵀ(K + λC)⁻¹Γ`` and variance ``σ²(s)`` (Algorithm 1) at each state.
 
         With no samples this is the prior: mean 0, variance ``k(s, s)`` (``+ λ`` for ``"kober"``).
@@ -391,15 +401,18 @@ class CrKR:
         ----------
         S : array_like, shape (m, d) or (d,)
             States (a 1-D array is one state).
+        return_std : bool
+            Also return the standard deviation σ(s) (scikit-learn's convention).
         return_var : bool
-            Also return the variance.
+            Also return the variance σ²(s) instead (not with ``return_std``).
 
         Returns
         -------
         mean : ndarray, shape (m, G) or (G,)
-        var : ndarray, shape (m, G) or (G,)
-            Per output (equal across outputs with a shared kernel), clipped at 0; only if ``return_var``.
+        std or var : ndarray, shape (m, G) or (G,)
+            Per output (equal across outputs with a shared kernel; the variance clipped at 0); only if asked for.
         """
+        return_var = uncertainty(return_std, return_var)
         S, single = self._states(S)
         if self._G is None:
             raise ValueError("the number of outputs G is not known yet: pass n_outputs, bounds or one kernel "
@@ -421,7 +434,9 @@ class CrKR:
         if single:
             mean = mean[0]
             var = None if var is None else var[0]
-        return (mean, var) if return_var else mean
+        if not return_var:
+            return mean
+        return (mean, np.sqrt(var)) if return_std else (mean, var)
 
     def sample(self, S, rng: np.random.Generator) -> np.ndarray:
         """Exploration (Algorithm 1): each output drawn independently from ``N(γ̄(s), σ²(s))``, truncated to

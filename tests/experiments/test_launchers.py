@@ -14,6 +14,8 @@ from test_striker_resume import content
 from rskills.figures import FIGURES, sweep_summary
 from rskills.figures.sweep_summary import FINISHED, INTERRUPTED, MISSING, summarize
 
+pytestmark = pytest.mark.slow  # subprocess sweeps
+
 
 @pytest.fixture(scope="module")
 def reference(tmp_path_factory):

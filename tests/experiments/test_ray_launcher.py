@@ -10,7 +10,7 @@ import pytest
 from paths import ROOT
 from test_launchers import check_resume, check_same_results, reference  # noqa: F401  (a fixture)
 
-pytestmark = pytest.mark.ray
+pytestmark = [pytest.mark.ray, pytest.mark.slow]
 
 
 def test_ray_gives_the_basic_launchers_logs(tmp_path, reference):  # noqa: F811

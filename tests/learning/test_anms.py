@@ -26,6 +26,7 @@ def samples(draw, max_n: int = 300):
     return states, costs, budget
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(samples())
 def test_anms_equals_naive(case):
@@ -76,6 +77,7 @@ class _SmallIncremental(IncrementalANMS):
     BRUTE_MAX = 2
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cls", [IncrementalANMS, _SmallIncremental])
 @pytest.mark.parametrize("seed", range(4))
 def test_incremental_equals_anms_after_every_add(cls, seed):
@@ -104,6 +106,17 @@ def test_incremental_duplicates_and_new_best():
     assert inc.add([0.0, 0.0], 1.0) == ([1], [])  # radius 0
     assert inc.add([3.0, 0.0], 0.5) == ([2], [1])  # new best: infinite radius; sample 0 shrinks to 3
     np.testing.assert_array_equal(inc.radii, [3.0, 0.0, np.inf])
+
+
+@pytest.mark.parametrize("fn", [anms, anms_naive])
+def test_zero_samples_select_nothing(fn):
+    selected = fn(np.empty((0, 4)), np.empty(0), 5)
+    assert selected.shape == (0,) and selected.dtype.kind == "i"
+
+
+def test_zero_samples_have_no_radii():
+    radii = anms_radii(np.empty((0, 4)), np.empty(0))
+    assert radii.shape == (0,) and radii.dtype == float
 
 
 @pytest.mark.parametrize("fn", [anms, anms_naive])

@@ -46,15 +46,17 @@ def test_filterpy_shape_pitfall_is_real_and_handled():
     H = np.hstack([np.eye(3), np.zeros((3, 3))])
     kf.update(np.ones(3), lambda x: H, lambda x: H @ x)
     assert kf.x.shape == (6, 3)
-    # ours: (3,) and (3, 1) give the same result and the state stays a (6, 1) column
+    # ours: (3,) and (3, 1) give the same result
     flat, column = BallEKF(table=None), BallEKF(table=None)
     t, _, z = straight_stream(12)
     for ti, zi in zip(t, z):
         flat.update(ti, zi)
         column.update(ti, zi.reshape(3, 1))
-        assert flat._kf.x.shape == (6, 1) or not flat.has_estimate
-    np.testing.assert_array_equal(flat.state, column.state)
-    assert flat._kf.x.shape == (6, 1) and flat.state.shape == (6,)
+        if flat.has_estimate:  # the same estimate after every frame, a (6,) state and a (6, 6) covariance
+            np.testing.assert_array_equal(flat.state, column.state)
+            assert flat.state.shape == (6,) and flat.covariance.shape == (6, 6)
+    assert flat.has_estimate
+    np.testing.assert_array_equal(flat.covariance, column.covariance)
     with pytest.raises(ValueError, match="shape"):
         flat.update(1.0, np.ones(4))
 
@@ -195,6 +197,27 @@ def test_bad_parameters():
         BallEKF(gate=0.0)
 
 
+@pytest.mark.parametrize(("arguments", "message"), [
+    ({"measurement_std": 0.0}, r"measurement_std must be finite and > 0, got 0\.0"),
+    ({"measurement_std": -0.002}, r"measurement_std must be finite and > 0, got -0\.002"),
+    ({"measurement_std": [0.002, 0.0, 0.002]}, "measurement_std must be finite and > 0"),
+    ({"measurement_std": [0.002, 0.002]}, r"measurement_std must be a number or an array of shape \(3,\)"),
+    ({"process_std": -1e-3}, "process_std must be finite and >= 0"),
+    ({"process_std": float("nan")}, "process_std must be finite and >= 0"),
+    ({"init_samples": 2.5}, "init_samples must be an integer >= 2, got 2.5"),
+    ({"init_samples": 1}, "init_samples must be an integer >= 2, got 1"),
+    ({"init_samples": True}, "init_samples must be an integer >= 2, got True"),
+    ({"max_rejections": -1}, "max_rejections must be an integer >= 0, got -1"),
+])
+def test_bad_noise_and_counts_name_the_argument(arguments, message):
+    with pytest.raises(ValueError, match=message):
+        BallEKF(**arguments)
+
+
+def test_a_zero_process_noise_is_allowed():
+    assert np.all(BallEKF(process_std=0.0).Q == 0)
+
+
 def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
     from rskills.perception import BallEKF, Table
 
@@ -208,8 +231,9 @@ def test_bounce_noise_only_widens_the_covariance_at_a_bounce():
         plain.update(t, z)
         noisy.update(t, z)
     np.testing.assert_allclose(plain.covariance, noisy.covariance)  # no bounce yet
-    assert plain.update(0.5, [0.0, 0.5, 0.05]) is not None
-    assert noisy.update(0.5, [0.0, 0.5, 0.05]) is not None
+    # the same verdict on a measurement after the bounce (the gate refuses it): only the covariance differs
+    assert plain.update(0.5, [0.0, 0.5, 0.05]) == noisy.update(0.5, [0.0, 0.5, 0.05]) == TrackStatus.REJECTED
+    assert plain.time == noisy.time == 0.5  # both predicted across the bounce
     assert np.trace(noisy.covariance[3:, 3:]) > np.trace(plain.covariance[3:, 3:])
     with pytest.raises(ValueError, match="bounce_std"):
         BallEKF(bounce_std=-1.0)

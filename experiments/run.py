@@ -29,6 +29,7 @@ from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
 
 from experiments import imitation, learning, schema, striker, tracking, validate
+from hydra_plugins.rskills_launchers import config as launchers
 from rskills.logs import Recorder
 from rskills.logs.resume import CountingRecorder, RunDirectory
 from rskills.sim.spec import RobotSpec
@@ -51,6 +52,7 @@ STATUS = "status"
 """The run directory's status file (module docstring)."""
 
 schema.register()
+launchers.register()
 
 
 class Terminated(KeyboardInterrupt):

@@ -4,8 +4,8 @@ The problem is ``minimise ½ wᵀHw + cᵀw  s.t.  E w = e,  lo ≤ G w ≤ hi``
 and quantity (thousands) and H is small and positive definite. The lazy scheme (Section V.B; the thesis could only
 get it from Gurobi: "the solver introduces the constraints only when the current iteration's solution violates
 them") solves without the inequality rows, adds every row the solution violates, re-solves, and repeats until no
-row is violated. The final point is feasible for the full problem and optimal for
-a relaxation of it, hence optimal for the full problem.
+row is violated. The final point is feasible for the full problem and optimal for a relaxation of it, hence
+optimal for the full problem.
 
 Each working set is solved by DAQP, a dual active-set solver for small dense QPs (Arnström et al., 2022), in the
 whitened coordinates ``u = R w`` (``H = RᵀR``), where its Hessian is the identity and its set-up is a copy; the
@@ -107,11 +107,6 @@ def solve_full(H, C, E, B, G, LO, HI, eps: float = PIQP_EPS) -> list[QPResult | 
         except InfeasibleQP as error:
             outcome.append(error)
     return outcome
-
-
-def violated_rows(violation: np.ndarray, groups: np.ndarray) -> np.ndarray:
-    """The rows to add for ``violation`` (> 0 where violated), shape (r,): every violated row."""
-    return np.flatnonzero(violation > 0)
 
 
 @dataclass(frozen=True)
@@ -298,8 +293,7 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         violation = np.maximum(values[pending] - high[pending], low[pending] - values[pending]) - tol
         violation[excluded[pending]] = 0.0
         for k, violated in zip(pending, violation):
-            new = (violated_rows(violated, qp.groups) if rounds < max_rounds
-                   else np.flatnonzero(bounded[k] & ~excluded[k]))
+            new = np.flatnonzero(violated > 0) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
             if new.size == 0:
                 rows = np.flatnonzero(excluded[k] & qp.candidate)
                 outcome[k] = QPResult(solve_triangular(qp.factor, U[:, k]), rows, rounds, methods[k])

@@ -138,7 +138,7 @@ class SmoothingConfig:
 class QPMPConfig:
     n_basis: int = ranged(100, ge=2, why="a basis needs two Gaussians")
     lazy: bool = True
-    neighbourhood: int = ranged(2, ge=0, why="samples added beside a violated one")
+    neighbourhood: int = ranged(0, ge=0, why="samples added beside a violated one")
     accel_off_fraction: float = ranged(0.0, ge=0.0, lt=1.0, why="final fraction of the movement")
 
 

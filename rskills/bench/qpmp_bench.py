@@ -144,7 +144,7 @@ def _limit_bounds(plan, prob: Problem, dof: int) -> tuple[np.ndarray, np.ndarray
 def piqp_equality_baseline(qpmp: QPMP, prob: Problem) -> Callable[[], tuple[np.ndarray, np.ndarray]]:
     """Per call: one PIQP ``DenseSolver`` setup and solve per DOF on QPMP's equality-only QP (eq. 20–22)."""
     plan, _ = _sampled(qpmp, prob)
-    c = -(prob.demo.duration / prob.tf) ** 2 * qpmp.theta  # (N, D)
+    c = -plan.theta  # (N, D)
     H = np.asfortranarray(plan.hessian)
     E = np.asfortranarray(plan.equality)
 
@@ -445,7 +445,7 @@ def bench_working_set_solvers(goals: int = 10, repeats: int = 3) -> dict:
         plan = qpmp.plan(tf)
         lo, hi, _ = qpmp._bounds(limits, plan, p0, v0)
         rhs = np.stack([pf - p0 - tf * v0, vf - v0])
-        cost = -(demo.duration / tf) ** 2 * qpmp.theta
+        cost = -plan.theta
         for dof, rows in enumerate(solution.rows):
             if rows.size:
                 problems.append((plan.limited_qp, cost[:, dof], rhs[:, dof], lo[:, dof], hi[:, dof], rows))

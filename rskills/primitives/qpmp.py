@@ -29,7 +29,7 @@ import numpy as np
 
 from rskills.primitives.basis import GaussianBasis
 from rskills.primitives.lazy_qp import InfeasibleQP, Method, QPResult, solve_full, solve_lazy
-from rskills.primitives.qpmp_plan import QUANTITIES, Plan, build_plan, check_duration
+from rskills.primitives.qpmp_plan import QUANTITIES, Plan, build_plan
 from rskills.primitives.trajectory import Trajectory, per_dof
 
 
@@ -204,10 +204,8 @@ class QPMP:
         if key in self._plans:
             self._plans.move_to_end(key)
             return self._plans[key]
-        check_duration(tf)
-        # Eq. 18 in normalised time: the target acceleration d̈(t T_d/t_f) (T_d/t_f)² scales θ by (T_d/t_f)².
-        theta = (self.demo.duration / tf) ** 2 * self.theta
-        plan = build_plan(self._unit_basis, self._unit_hessian, self._cut, theta, float(tf), self.dt, via_times)
+        plan = build_plan(self._unit_basis, self._unit_hessian, self._cut, self.theta, self.demo.duration, float(tf),
+                          self.dt, via_times)
         self._plans[key] = plan
         if len(self._plans) > self.max_plans:  # least recently used first: a learning loop's durations vary
             self._plans.popitem(last=False)
@@ -320,7 +318,7 @@ class QPMP:
         """Solve the DOFs ``outside`` their limits (lazy scheme, or every row to PIQP); ``(dof, result)`` pairs."""
         dofs = np.flatnonzero(outside)
         qp = plan.limited_qp
-        costs = -self.theta[:, dofs] * (self.demo.duration / plan.t[-1]) ** 2
+        costs = -plan.theta[:, dofs]
         if self.lazy:
             outcome = solve_lazy(qp, costs, rhs[:, dofs], lo[:, dofs], hi[:, dofs], weights[:, dofs],
                                  values[:, dofs], neighbourhood=self.neighbourhood, tol=self.tol)

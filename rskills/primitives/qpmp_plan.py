@@ -69,6 +69,8 @@ class Plan:
         Time of each equality row [s].
     equality_is_position : ndarray of bool, shape (m,)
         Whether each equality row fixes a position (else a velocity).
+    theta : ndarray, shape (N, D)
+        The θ term of the cost for this duration, ``(T_d/t_f)² θ`` (eq. 18, 20): the cost is ``½ wᵀΨw - θᵀw``.
     free : ndarray, shape (N, D)
         Equality-only minimiser for zero right-hand sides (the θ term of eq. 20).
     response : ndarray, shape (N, m)
@@ -90,6 +92,7 @@ class Plan:
     equality: np.ndarray
     equality_times: np.ndarray
     equality_is_position: np.ndarray
+    theta: np.ndarray
     free: np.ndarray
     response: np.ndarray
     motion_free: np.ndarray
@@ -197,8 +200,9 @@ def check_duration(tf: float) -> None:
         raise ValueError(f"the final time tf must be positive and finite, got {tf}")
 
 
-def build_plan(unit_basis: GaussianBasis, unit_hessian: np.ndarray, cut: float, theta: np.ndarray, tf: float,
-               dt: float, via_times: tuple[tuple[float, bool, bool], ...] = ()) -> Plan:
+def build_plan(unit_basis: GaussianBasis, unit_hessian: np.ndarray, cut: float, theta: np.ndarray,
+               demo_duration: float, tf: float, dt: float,
+               via_times: tuple[tuple[float, bool, bool], ...] = ()) -> Plan:
     """The plan for duration ``tf`` [s] and via-point rows ``(time, has_position, has_velocity)``.
 
     Parameters
@@ -208,9 +212,9 @@ def build_plan(unit_basis: GaussianBasis, unit_hessian: np.ndarray, cut: float, 
     cut : float
         Fraction of the movement after which the acceleration is switched off (1: never).
     theta : ndarray, shape (N, D)
-        The θ term of the cost (eq. 20) for this duration, already time-scaled.
-    tf, dt : float
-        Duration and sample step [s].
+        The demonstration's invariant θ (eq. 20, in normalised time).
+    demo_duration, tf, dt : float
+        The demonstration's duration T_d, the new duration and the sample step [s].
 
     Raises
     ------
@@ -219,6 +223,8 @@ def build_plan(unit_basis: GaussianBasis, unit_hessian: np.ndarray, cut: float, 
         linearly dependent.
     """
     check_duration(tf)
+    # Eq. 18 in normalised time: the target acceleration d̈(t T_d/t_f) (T_d/t_f)² scales θ by (T_d/t_f)².
+    theta = (demo_duration / tf) ** 2 * theta
     basis = GaussianBasis(unit_basis.centres * tf, unit_basis.widths / tf**2)
     t_cut = cut * tf
     rows = [(tf, True), (tf, False)]
@@ -246,5 +252,5 @@ def build_plan(unit_basis: GaussianBasis, unit_hessian: np.ndarray, cut: float, 
     free, response = solution[:, :dofs], solution[:, dofs:]
     motion_rows = np.stack([double_integrals, integrals, gaussians])
     return Plan(basis, t, gaussians, integrals, double_integrals, unit_hessian, equality, times, is_position,
-                free, response, motion_rows @ free, (motion_rows @ response).reshape(-1, m),
+                theta, free, response, motion_rows @ free, (motion_rows @ response).reshape(-1, m),
                 fixed_rows(t, t_cut, is_position, via_samples))

@@ -44,7 +44,7 @@ class PrimitiveSettings:
     order: int = 5
     qpmp_basis: int = 100
     lazy: bool = True
-    neighbourhood: int = 2
+    neighbourhood: int = 0
     accel_off_fraction: float = 0.0
     dmp_basis: int = 100
     alpha_y: float = 15.0

@@ -25,8 +25,10 @@ def died(overrides: Sequence[str], error: BaseException) -> JobReturn:
     return job
 
 
-def absolute_sweep_dir(sweep_config: DictConfig) -> None:
-    """Make ``hydra.sweep.dir`` absolute (the launching process's view), so that a job started elsewhere (a
-    cluster node, another working directory) writes where the joblib sweep writes; needs a shared file system."""
+def absolute_sweep_dir(sweep_config: DictConfig, cwd: str | None = None) -> None:
+    """Make ``hydra.sweep.dir`` absolute against ``cwd``, the launching process's working directory (None: this
+    process's), so that a job started elsewhere (a cluster node, another working directory) writes where the joblib
+    sweep writes; needs a shared file system."""
     with open_dict(sweep_config):
-        sweep_config.hydra.sweep.dir = os.path.abspath(str(sweep_config.hydra.sweep.dir))
+        sweep_config.hydra.sweep.dir = os.path.abspath(os.path.join(cwd or os.getcwd(),
+                                                                    str(sweep_config.hydra.sweep.dir)))

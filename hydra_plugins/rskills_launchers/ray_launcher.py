@@ -13,19 +13,30 @@ directory is on every worker's ``sys.path`` (Ray does this), and the sweep direc
 must share the checkout and ``results/`` at the same path on every node. Ray's usage statistics are switched off
 (``RAY_USAGE_STATS_ENABLED=0``): nothing leaves the machine or the configured cluster.
 
+What makes a local sweep start sooner (``make bench-sweep`` measured each):
+
+- a local instance's workers inherit ``env`` from the environment that ``ray.init`` starts the raylet in, rather
+  than from a task ``runtime_env``: a task with a runtime environment cannot run on the workers that Ray starts
+  with the instance, and waits for new ones (on a cluster, whose nodes have their own environments, ``env`` is
+  the job's ``runtime_env``);
+- each job's config is composed on its worker, as joblib's workers do, instead of one after the other in the
+  driver before the job can be submitted.
+
 A job whose worker dies is retried by Ray up to ``remote.max_retries`` times (it resumes from its last epoch's
 checkpoint); after that it is a failed job, reported after the others have run (:func:`._jobs.died`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import os
-from collections.abc import Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from typing import Any
 
+from hydra.core.hydra_config import HydraConfig
 from hydra.core.singleton import Singleton
-from hydra.core.utils import JobReturn, filter_overrides, setup_globals
+from hydra.core.utils import JobReturn, filter_overrides, run_job, setup_globals
 from hydra.plugins.launcher import Launcher
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig, OmegaConf, open_dict
@@ -43,6 +54,37 @@ def _plain(node: Any) -> dict[str, Any]:
     return dict(OmegaConf.to_container(node, resolve=True)) if node is not None else {}
 
 
+@contextlib.contextmanager
+def _environment(env: Mapping[str, str]) -> Iterator[None]:
+    """``env`` in this process's environment while inside (the processes started meanwhile inherit it)."""
+    saved = {name: os.environ.get(name) for name in env}
+    os.environ.update(env)
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+def run_one(hydra_context: HydraContext, config: DictConfig, overrides: Sequence[str], idx: int, cwd: str,
+            task_function: TaskFunction, singleton_state: dict[Any, Any]) -> JobReturn:
+    """Job ``idx`` of the sweep, on a Ray worker: its config composed from the sweep's ``config`` and the job's
+    ``overrides`` (as joblib's workers do), its sweep directory made absolute against the driver's ``cwd``."""
+    setup_globals()
+    Singleton.set_state(singleton_state)
+    sweep_config = hydra_context.config_loader.load_sweep_config(config, list(overrides))
+    absolute_sweep_dir(sweep_config, cwd)
+    with open_dict(sweep_config):
+        sweep_config.hydra.job.id = f"job_id_for_{idx}"
+        sweep_config.hydra.job.num = idx
+    HydraConfig.instance().set_config(sweep_config)
+    return run_job(hydra_context=hydra_context, task_function=task_function, config=sweep_config,
+                   job_dir_key="hydra.sweep.dir", job_subdir_key="hydra.sweep.subdir")
+
+
 class RayLauncher(Launcher):
     """Run each job of a sweep as a Ray task (module docstring).
 
@@ -57,7 +99,8 @@ class RayLauncher(Launcher):
     remote : mapping
         ``ray.remote`` options of every job (``num_cpus``, ``max_retries``, ...).
     env : mapping
-        Environment variables of every job (``runtime_env.env_vars``): one thread per job.
+        Environment variables of every job: one thread per job (a local instance inherits them, a cluster's
+        jobs get them as the ``runtime_env``'s ``env_vars``).
     """
 
     def __init__(self, address: str | None = None, local: DictConfig | None = None, init: DictConfig | None = None,
@@ -75,7 +118,9 @@ class RayLauncher(Launcher):
     def init_options(self, address: str | None) -> dict[str, Any]:
         """The ``ray.init`` options: joining ``address``, or (None) a local instance on 127.0.0.1."""
         if address is not None:
-            return {**self.init, "address": address}
+            runtime_env = dict(self.init.get("runtime_env") or {})
+            runtime_env["env_vars"] = {**runtime_env.get("env_vars", {}), **self.env}
+            return {**self.init, "address": address, "runtime_env": runtime_env}
         # "local": a new instance even if `ray start` runs on this machine (None would join it).
         return {**self.init, **self.local, "address": "local", "include_dashboard": False,
                 "dashboard_host": LOOPBACK, "_node_ip_address": LOOPBACK}
@@ -95,7 +140,11 @@ class RayLauncher(Launcher):
         if ray.is_initialized():
             return False
         log.info("Ray: %s", f"joining the cluster at {address}" if address else "starting a local instance")
-        ray.init(**self.init_options(address))
+        if address is None:
+            with _environment(self.env):  # the raylet, and so every worker, inherits it
+                ray.init(**self.init_options(address))
+        else:
+            ray.init(**self.init_options(address))
         if address is None:
             addresses = {node["NodeManagerAddress"] for node in ray.nodes() if node.get("Alive")}
             if addresses != {LOOPBACK}:
@@ -109,20 +158,15 @@ class RayLauncher(Launcher):
         setup_globals()
         started = self.start()
         import ray
-        from hydra_plugins.hydra_ray_launcher._launcher_util import launch_job_on_ray
 
         try:
-            remote = OmegaConf.create({**self.remote, "runtime_env": {"env_vars": self.env}})
+            job = ray.remote(**self.remote)(run_one)
+            state, cwd = Singleton.get_state(), os.getcwd()
             refs = []
             for idx, overrides in enumerate(job_overrides, start=initial_job_idx):
                 log.info("\t#%d : %s", idx, " ".join(filter_overrides(overrides)))
-                sweep_config = self.hydra_context.config_loader.load_sweep_config(self.config, list(overrides))
-                absolute_sweep_dir(sweep_config)
-                with open_dict(sweep_config):
-                    sweep_config.hydra.job.id = f"job_id_for_{idx}"
-                    sweep_config.hydra.job.num = idx
-                refs.append(launch_job_on_ray(self.hydra_context, remote, sweep_config, self.task_function,
-                                              Singleton.get_state()))
+                refs.append(job.remote(self.hydra_context, self.config, list(overrides), idx, cwd,
+                                       self.task_function, state))
             results = []
             for overrides, ref in zip(job_overrides, refs, strict=True):
                 try:

@@ -99,3 +99,17 @@ def test_the_trackers_bounce_model_predicts_held_out_simulated_throws(compose_co
     # normal restitution over where in a step the contact begins
     assert rms(fitted) < 0.008 and rms(fitted) < 0.7 * rms(before)
     assert np.median(np.linalg.norm(fitted, axis=1)) < 0.5 * np.median(np.linalg.norm(before, axis=1))
+
+
+def test_the_ray_launcher_gives_a_cluster_its_environment_as_the_jobs_runtime_env():
+    from omegaconf import OmegaConf
+
+    from hydra_plugins.rskills_launchers.ray_launcher import RayLauncher
+
+    launcher = RayLauncher(init=OmegaConf.create({"runtime_env": {"env_vars": {"A": "x"}, "pip": ["y"]}}),
+                           env=OmegaConf.create({"OMP_NUM_THREADS": "1"}))
+    options = launcher.init_options("10.0.0.1:6379")
+    assert options["address"] == "10.0.0.1:6379"
+    assert options["runtime_env"] == {"env_vars": {"A": "x", "OMP_NUM_THREADS": "1"}, "pip": ["y"]}
+    local = launcher.init_options(None)  # a local instance's jobs inherit env instead; the user's own is kept
+    assert local["address"] == "local" and local["runtime_env"] == {"env_vars": {"A": "x"}, "pip": ["y"]}

@@ -46,3 +46,30 @@ def test_a_local_ray_instance_listens_on_127_0_0_1_only():
     addresses = json.loads(result.stdout.strip().splitlines()[-1])
     assert len(addresses) >= 3, addresses  # at least the GCS's, the raylet's and a worker's ports
     assert all(a.startswith(("127.0.0.1:", "[::ffff:127.0.0.1]:")) for a in addresses), addresses
+
+
+ENVIRONMENT = """
+import json, os
+os.environ["OMP_NUM_THREADS"] = "4"  # the driver's own; each job gets the launcher's one thread
+from omegaconf import OmegaConf
+from hydra_plugins.rskills_launchers.ray_launcher import RayLauncher
+launcher = RayLauncher(local=OmegaConf.create({"num_cpus": 1}), env=OmegaConf.create({"OMP_NUM_THREADS": "1"}))
+assert launcher.start()
+import ray
+try:
+    @ray.remote(num_cpus=1)
+    def job():
+        return os.environ.get("OMP_NUM_THREADS")
+    print(json.dumps([ray.get(job.remote()), os.environ["OMP_NUM_THREADS"]]))
+finally:
+    ray.shutdown()
+"""
+
+
+def test_a_local_instances_jobs_inherit_the_launchers_environment():
+    """No task runtime_env (it would bar the instance's first workers): the local raylet starts with ``env``."""
+    result = subprocess.run([sys.executable, "-c", ENVIRONMENT], cwd=ROOT, capture_output=True, text=True,
+                            timeout=300, check=False)
+    assert result.returncode == 0, result.stderr[-3000:]
+    job, driver = json.loads(result.stdout.strip().splitlines()[-1])
+    assert job == "1" and driver == "4"  # and the driver's own environment is given back

@@ -91,7 +91,7 @@ figures: $(FIGURES) $(STUDIES) fig1 policy
 # submitit_slurm: README, "Sweeps"): Fig. 9 (the striker in the simulator, `make sweep`) and the lambda study of
 # CrKR on the 6-D synthetic task. If a Fig. 9 job fails, rerunning the target resumes the sweep: finished jobs are
 # skipped, interrupted ones continue from their last epoch (experiment.resume, see README). Whatever the jobs'
-# outcome, the sweep's summary.csv lists them (finished, interrupted, missing).
+# outcome, the sweep's summary.csv lists them (finished, interrupted, failed, missing).
 SWEEP_STAMPS := $(SWEEPS:%=$(RUNS)/%/sweep/done)
 
 $(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV) $(if $(filter ray,$(LAUNCHER)),$(RAY))

@@ -1,13 +1,19 @@
 """A sweep's runs at a glance: ``python -m rskills.figures.sweep_summary results/runs/fig9/sweep`` writes
 ``summary.csv`` in the sweep directory, one row per job: λ, seed, status, final test rates, trials, wall time.
 
-A job's status:
+A job's status comes from its run directory's ``status`` file (:mod:`rskills.logs.status`):
 
-- ``finished`` — its run ended cleanly (the striker's ``done`` marker, or a log closed as complete);
-- ``interrupted`` — it has a log but did not finish (killed, failed, or still running): rerunning the sweep
-  resumes it from its last epoch (``experiment.resume``);
-- ``missing`` — the sweep asked for it (``multirun.yaml``) but it left no log: it died before it started, or the
-  sweep was stopped first.
+- ``finished`` — ``complete``: its run ended cleanly;
+- ``interrupted`` — ``interrupted: SIGINT|SIGTERM`` (stopped, its log finished), or ``running`` when the sweep is
+  over (killed without a chance to write: SIGKILL, out of memory, a lost node; or still running): rerunning the
+  sweep resumes it from its last epoch (``experiment.resume``);
+- ``failed`` — ``failed: <error>``: it raised; rerunning the sweep resumes it too, and likely fails the same way;
+- ``missing`` — the sweep asked for it (``multirun.yaml``) but it left neither a log nor a status: it died before
+  it started, or the sweep was stopped first.
+
+A run directory without a status file (written before there was one) is ``finished`` if its log was closed as
+complete and no checkpoint is left (or the striker's ``done`` marker is there), else ``interrupted``. The
+``reason`` column holds the status line of a run that did not finish.
 
 The jobs the sweep asked for are the product of its comma-separated overrides (``learner.lam=0.01,0.1 seed=0,1``)
 as ``multirun.yaml`` records them; a run is matched to a job by the values of those keys in its resolved config.
@@ -31,8 +37,10 @@ from typing import Any
 import yaml
 
 from rskills.logs import LogError, LogReader
+from rskills.logs import status as run_status
 
-FINISHED, INTERRUPTED, MISSING = "finished", "interrupted", "missing"
+FINISHED, INTERRUPTED, FAILED, MISSING = "finished", "interrupted", "failed", "missing"
+STATUSES = (FINISHED, INTERRUPTED, FAILED, MISSING)
 RATES = ("test_success_rate", "test_return_rate", "test_hit_rate")
 """The final epoch's rates listed (``/epoch`` of a striker run)."""
 FILENAME = "summary.csv"
@@ -49,7 +57,7 @@ class RunSummary:
     lam, seed : float, int or None
         ``learner.lam`` and ``seed`` (None if unknown).
     status : str
-        ``finished``, ``interrupted`` or ``missing`` (module docstring).
+        ``finished``, ``interrupted``, ``failed`` or ``missing`` (module docstring).
     epochs : int
         The last epoch logged (-1: none).
     test_success_rate, test_return_rate, test_hit_rate : float
@@ -59,6 +67,9 @@ class RunSummary:
     wall_time_s : float
         Wall-clock seconds of the run's log, from its start to its end (a resumed run: since its last start;
         NaN if unfinished).
+    reason : str
+        The status file's line of a run that did not finish (``interrupted: SIGTERM``, ``failed: ...``,
+        ``running``); empty otherwise.
     """
 
     job: str
@@ -71,6 +82,7 @@ class RunSummary:
     test_hit_rate: float = math.nan
     trials: int = 0
     wall_time_s: float = math.nan
+    reason: str = ""
 
 
 def _scalar(text: str) -> Any:
@@ -120,9 +132,20 @@ def summarize_run(run_dir: Path) -> RunSummary | None:
     return None if read is None else read[0]
 
 
+def _status(line: str | None, finished_by_log: bool) -> str:
+    """A job's status from its status file's ``line`` (None: no file, ``finished_by_log`` decides)."""
+    if line is None:
+        return FINISHED if finished_by_log else INTERRUPTED
+    if line == run_status.COMPLETE:
+        return FINISHED
+    return FAILED if line.startswith(run_status.FAILED) else INTERRUPTED
+
+
 def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
-    """The summary of one run directory and its resolved config (None if it holds no readable log)."""
+    """The summary of one run directory and its resolved config (None if it holds neither a readable log nor a
+    status file)."""
     run_dir = Path(run_dir)
+    line = run_status.read(run_dir)
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)  # an unfinished log is expected here
@@ -130,16 +153,24 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
             epochs = [r.values for r in reader.read("/epoch")] if "/epoch" in reader.topics() else []
             trials = len(reader.read("/trials")) if "/trials" in reader.topics() else 0
     except (FileNotFoundError, LogError):
-        return None
+        if line is None:
+            return None
+        # it stopped before its log was readable: its config is in config.yaml, written before the log
+        path = run_dir / "config.yaml"
+        config = (yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
+        status = _status(line, finished_by_log=False)
+        return RunSummary(job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
+                          status=status, reason="" if status == FINISHED else line), config
     config, metadata = reader.config(), reader.metadata()
     closed = metadata.get("run_end", {}).get("status") == "complete"
-    finished = (run_dir / "done").exists() or (closed and not (run_dir / "checkpoint.npz").exists())
+    status = _status(line, (run_dir / "done").exists() or (closed and not (run_dir / "checkpoint.npz").exists()))
     last = epochs[-1] if epochs else {}
     return RunSummary(
         job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
-        status=FINISHED if finished else INTERRUPTED, epochs=int(last.get("epoch", -1)),
+        status=status, epochs=int(last.get("epoch", -1)),
         **{rate: float(last.get(rate, math.nan)) for rate in RATES}, trials=trials,
-        wall_time_s=_wall_time(metadata) if finished else math.nan), config
+        wall_time_s=_wall_time(metadata) if status == FINISHED else math.nan,
+        reason="" if status == FINISHED else (line or "")), config
 
 
 def summarize(sweep_dir: Path) -> list[RunSummary]:
@@ -179,7 +210,8 @@ def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
         if run is not None and run.status == FINISHED:
             finished.append(reader)
         else:
-            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed} (interrupted)")
+            status = run.status if run is not None else INTERRUPTED
+            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed} ({status})")
     for sweep_dir in sorted({reader.path.parent.parent for reader in readers}):
         others += [f"{row.job} (missing)" for row in summarize(sweep_dir) if row.status == MISSING]
     return finished, others
@@ -192,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     rows = summarize(args.sweep_dir)
     path = write_csv(rows, args.sweep_dir / FILENAME)
-    counts = {status: sum(row.status == status for row in rows) for status in (FINISHED, INTERRUPTED, MISSING)}
+    counts = {status: sum(row.status == status for row in rows) for status in STATUSES}
     print(f"wrote {path}: " + ", ".join(f"{n} {status}" for status, n in counts.items()))
     return 0
 

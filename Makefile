@@ -29,10 +29,12 @@ LAMBDAS  ?= 0.01,0.1,1.0,2.0
 SEEDS    ?= 0,1,2,3,4
 RUN ?=
 SAVE ?=
+TRIAL ?=
 # Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
 RERUN_ADDR ?= 127.0.0.1:9876
 
-.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots thumbnails \
+.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots chromium-check \
+	thumbnails \
 	bench bench-sweep clean-results venv lint
 
 venv: $(DEV)
@@ -128,19 +130,27 @@ fig1: $(FIGDIR)/fig1.png
 policy: $(FIGDIR)/policy.png
 
 # Opens the venv's viewer (at RERUN_ADDR); without a display, or with SAVE, writes a .rrd file instead: SAVE=1 the
-# run's replay.rrd, SAVE=name.rrd into the run's directory, SAVE=dir/name.rrd there.
+# run's replay.rrd, SAVE=name.rrd into the run's directory, SAVE=dir/name.rrd there. TRIAL=N opens on recorded
+# trial N's own timeline (its swing against the time since its throw).
 replay: | $(DEV)
-	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=1|name.rrd|path/name.rrd] [RERUN_ADDR=host:port]" >&2; exit 2; }
-	$(PY) -m rskills.figures replay $(RUN) $(if $(SAVE),--save $(filter-out 1,$(SAVE))) --addr $(RERUN_ADDR)
+	@test -n "$(RUN)" || { echo "usage: make replay RUN=results/runs/<experiment>/<run> [SAVE=1|name.rrd|path/name.rrd] [RERUN_ADDR=host:port] [TRIAL=N]" >&2; exit 2; }
+	$(PY) -m rskills.figures replay $(RUN) $(if $(SAVE),--save $(filter-out 1,$(SAVE))) --addr $(RERUN_ADDR) \
+		$(if $(TRIAL),--trial $(TRIAL))
 
-# Screenshots of three replays in Rerun's web viewer, in headless Chromium (Debian package `chromium`), into
-# docs/img/; and the README's gallery thumbnails from the figures `make figures` wrote.
+# Screenshots of three replays in Rerun's web viewer, in headless Chromium, into docs/img/ (the Fig. 9 run's twice:
+# the whole run, and one trial on its own timeline); and the README's gallery thumbnails from the figures
+# `make figures` wrote. Chromium is a system package (`sudo apt-get install -y chromium` on Debian): checked first,
+# before any run, and named if it is missing.
 IMG := docs/img
 FIG9_JOB := $(RUNS)/fig9/sweep/learner.lam=1.0,seed=0
-replay-shots: $(RUNS)/fig4/default/done $(RUNS)/fig11/default/done $(RUNS)/fig9/sweep/done | $(DEV)
+chromium-check: | $(DEV)
+	@$(PY) -m rskills.figures shots --check
+
+replay-shots: chromium-check $(RUNS)/fig4/default/done $(RUNS)/fig11/default/done $(RUNS)/fig9/sweep/done | $(DEV)
 	$(PY) -m rskills.figures shots $(RUNS)/fig4/default $(IMG)/replay-fig4.jpg --layout imitation
 	$(PY) -m rskills.figures shots $(RUNS)/fig11/default $(IMG)/replay-fig11.jpg --layout tracking
 	$(PY) -m rskills.figures shots $(FIG9_JOB) $(IMG)/replay-fig9.jpg
+	$(PY) -m rskills.figures shots $(FIG9_JOB) $(IMG)/replay-fig9-trial.jpg --trial pick --layout trial
 
 thumbnails: figures | $(DEV)
 	$(PY) -m rskills.figures thumbnails $(FIGDIR) $(IMG)
@@ -148,10 +158,11 @@ thumbnails: figures | $(DEV)
 bench: $(BENCH)
 	$(PY) -m rskills.bench
 
-# The launchers' own overhead on a 20-job sweep (joblib, Ray, submitit_local on 2 workers) and the cost of a
-# Fig. 9 trial: results/bench/sweep.md.
+# The launchers' own overhead on a 20-job sweep (joblib, Ray, submitit_local on 2 workers; two rounds, each
+# launcher in turn, so that a change of the machine's load falls on all of them), Ray's fixed start-up and
+# shutdown alone, and the cost of a Fig. 9 trial: results/bench/sweep.md.
 bench-sweep: $(RAY)
-	$(PY) -m rskills.bench.sweep_bench
+	$(PY) -m rskills.bench.sweep_bench --repeats 2
 
 clean-results:
 	rm -rf $(RUNS) $(FIGDIR)/*.png $(FIGDIR)/*.pdf results/bench/*.json results/bench/*.md

@@ -6,11 +6,11 @@ Hydra creates the run directory: a bad config prints one line naming the key, th
 with code 1, having written nothing. The run writes ``log.mcap`` (and ``config.yaml``, the resolved config, and
 ``status``) to ``results/runs/<experiment>/<run_name>/``, or one sub-directory per job of a sweep.
 
-``status`` holds ``running`` while the run goes, then ``complete``, ``interrupted: <signal>`` (Ctrl-C or SIGTERM:
-the log is finished and readable) or ``failed: <error>``. A rerun in a directory whose run did not complete says
-what it does: runs of the kinds in :data:`RESUMABLE` with ``experiment.resume`` (the default) resume (a finished
-run, ``done``, is skipped; an interrupted one continues from its last completed epoch, :mod:`rskills.logs.resume`);
-the others are redone from the start.
+``status`` (:mod:`rskills.logs.status`) holds ``running`` while the run goes, then ``complete``,
+``interrupted: <signal>`` (Ctrl-C or SIGTERM: the log is finished and readable) or ``failed: <error>``. A rerun in
+a directory whose run did not complete says what it does: runs of the kinds in :data:`RESUMABLE` with
+``experiment.resume`` (the default) resume (a finished run, ``done``, is skipped; an interrupted one continues from
+its last completed epoch, :mod:`rskills.logs.resume`); the others are redone from the start.
 """
 
 from __future__ import annotations
@@ -30,7 +30,9 @@ from omegaconf import DictConfig, OmegaConf
 
 from experiments import imitation, learning, schema, striker, tracking, validate
 from hydra_plugins.rskills_launchers import config as launchers
+from rskills.figures.replay import view_options
 from rskills.logs import Recorder
+from rskills.logs import status as run_status
 from rskills.logs.resume import CountingRecorder, RunDirectory
 from rskills.sim.spec import RobotSpec
 from rskills.sim.world import scene_boxes
@@ -48,8 +50,6 @@ assert set(RUNNERS) == set(validate.KINDS), "every experiment kind has a runner 
 RESUMABLE = frozenset({"striker"})
 """Kinds whose runner checkpoints every epoch: it takes a ``rskills.logs.resume.RunDirectory`` as a fourth
 argument."""
-STATUS = "status"
-"""The run directory's status file (module docstring)."""
 
 schema.register()
 launchers.register()
@@ -79,6 +79,18 @@ def interrupts_stop_the_run() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
+def live_view(rerun: str, resolved: dict) -> dict | None:
+    """The Rerun view's options of a run that streams to Rerun: the arm's solids and (``rerun=live``) the camera of
+    the replay (:func:`rskills.figures.replay.view_options`), as the run goes. A ``rerun=file`` recording leaves
+    the camera to ``make replay``, which renders a few trials rather than each recorded one during the run."""
+    if rerun == "off":
+        return None
+    options = view_options(resolved)
+    if rerun != "live":
+        options.pop("on_trial", None)
+    return options
+
+
 def check_config(cfg: DictConfig) -> RobotSpec:
     """:func:`experiments.validate.validate` (kept under this name for callers); returns the run's robot.
 
@@ -93,15 +105,10 @@ def check_config(cfg: DictConfig) -> RobotSpec:
 def _stopped(error: BaseException) -> str:
     """The status of a run stopped by ``error``."""
     if isinstance(error, Terminated):
-        return "interrupted: SIGTERM"
+        return f"{run_status.INTERRUPTED}: SIGTERM"
     if isinstance(error, KeyboardInterrupt):
-        return "interrupted: SIGINT"
-    return f"failed: {type(error).__name__}: {error}".splitlines()[0]
-
-
-def _previous_status(out_dir: Path) -> str | None:
-    path = out_dir / STATUS
-    return path.read_text().strip() if path.is_file() else None
+        return f"{run_status.INTERRUPTED}: SIGINT"
+    return f"{run_status.FAILED}: {type(error).__name__}: {error}".splitlines()[0]
 
 
 def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
@@ -114,7 +121,7 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
     kind = cfg.experiment.kind
     check_config(cfg)
     path = out_dir / "log.mcap"
-    previous = _previous_status(out_dir)
+    previous = run_status.read(out_dir)
     resolved = OmegaConf.to_container(cfg, resolve=True, enum_to_str=True)
     run_dir = RunDirectory(out_dir, resolved) if kind in RESUMABLE else None
     if run_dir is not None:
@@ -125,7 +132,7 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
             return path
         else:
             run_dir.prepare()
-    if previous is not None and previous != "complete":
+    if previous is not None and previous != run_status.COMPLETE:
         if run_dir is not None and run_dir.resumed is not None:
             how = f"resuming it after epoch {run_dir.resumed.state.get('epoch')}"
         elif run_dir is not None and cfg.experiment.resume:
@@ -134,11 +141,10 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
             how = "redoing it from the start (experiment.resume=false)"
         else:
             how = f"redoing it from the start ({kind} runs do not resume)"
-        what = previous if previous != "running" else "its status still said 'running': it was killed"
+        what = previous if previous != run_status.RUNNING else "its status still said 'running': it was killed"
         log.warning("%s: the previous run here did not complete (%s); %s", out_dir, what, how)
     out_dir.mkdir(parents=True, exist_ok=True)
-    status = out_dir / STATUS
-    status.write_text("running\n")
+    run_status.write(out_dir, run_status.RUNNING)
     (out_dir / "config.yaml").write_text(OmegaConf.to_yaml(cfg, resolve=True))
     recorder = Recorder if run_dir is None else CountingRecorder
     try:
@@ -146,14 +152,14 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
                 recorder(path, experiment=cfg.experiment.name, config=resolved, seed=cfg.seed,
                          rerun=cfg.logging.rerun.value, rerun_addr=cfg.logging.rerun_addr,
                          chunk_size=cfg.logging.chunk_size, compression=str(cfg.logging.compression),
-                         scene=scene_boxes()) as rec:
+                         scene=scene_boxes(), view=live_view(cfg.logging.rerun.value, resolved)) as rec:
             if run_dir is None:
                 RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed))
             else:
                 run_dir.start(rec)
                 RUNNERS[kind](cfg, rec, np.random.default_rng(cfg.seed), run_dir)
     except BaseException as error:
-        status.write_text(_stopped(error) + "\n")
+        run_status.write(out_dir, _stopped(error))
         if isinstance(error, KeyboardInterrupt):
             log.warning("%s: %s; the log is finished and readable (%s); rerun the same command to %s", out_dir,
                         _stopped(error), path, "resume it" if run_dir is not None and cfg.experiment.resume
@@ -161,7 +167,7 @@ def run_experiment(cfg: DictConfig, out_dir: Path) -> Path:
         raise
     if run_dir is not None:
         run_dir.finish()
-    status.write_text("complete\n")
+    run_status.write(out_dir, run_status.COMPLETE)
     log.info("wrote %s", path)
     return path
 

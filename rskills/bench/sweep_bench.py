@@ -6,8 +6,10 @@ the three sweeps fit in minutes) into a fresh directory, through the CLI (``pyth
 ``--workers`` workers. Measured: the sweep's wall time W around the CLI call, and each job's own time T_i (its
 log's wall clock from start to end, :mod:`rskills.figures.sweep_summary`). The launcher's overhead is
 W − ΣT_i / workers: starting the driver, the workers and the jobs' processes, importing, passing configs and
-results, idle workers. Then one whole Fig. 9 job (25 epochs of 50 + 50 throws, λ = 1, seed 0) gives the cost of a
-trial, from which the wall time of a larger sweep is estimated (:func:`estimate`).
+results, idle workers. Ray's own fixed cost is measured apart as well (:func:`measure_ray_startup`: starting a
+local instance as the launcher does, one trivial task per worker, and stopping it), against the 10 % of joblib's
+wall time that the issue's goal allows. Then one whole Fig. 9 job (25 epochs of 50 + 50 throws, λ = 1, seed 0)
+gives the cost of a trial, from which the wall time of a larger sweep is estimated (:func:`estimate`).
 
 Writes ``sweep.json`` (every number) and ``sweep.md`` (the tables) to ``DIR`` (default ``results/bench``). Wall
 times on a shared machine are noisy; the overhead is a difference of two of them.
@@ -73,6 +75,40 @@ def measure_launcher(launcher: str, workers: int, root: Path) -> dict[str, Any]:
             "load_before": load, "load_after": os.getloadavg()[0]}
 
 
+RAY_STARTUP = """
+import json, sys, time
+t0 = time.perf_counter()
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+from hydra_plugins.rskills_launchers.config import RayConf
+launcher = instantiate(OmegaConf.structured(RayConf), local={"num_cpus": int(sys.argv[1])})
+import ray
+t1 = time.perf_counter()
+assert launcher.start()
+t2 = time.perf_counter()
+ready = ray.remote(num_cpus=1)(lambda: None)
+ray.get([ready.remote() for _ in range(int(sys.argv[1]))])
+t3 = time.perf_counter()
+ray.shutdown()
+t4 = time.perf_counter()
+print(json.dumps({"import_s": t1 - t0, "start_s": t2 - t1, "first_tasks_s": t3 - t2, "shutdown_s": t4 - t3}))
+"""
+"""Ray's fixed cost in a fresh interpreter: importing it, starting a local instance with the launcher's options,
+one trivial task per worker (the instance's first workers ready), stopping it."""
+
+
+def measure_ray_startup(workers: int) -> dict[str, Any]:
+    """Ray's fixed cost per sweep (:data:`RAY_STARTUP`), by phase [s], and their total."""
+    start = time.perf_counter()
+    result = subprocess.run([sys.executable, "-c", RAY_STARTUP, str(workers)], cwd=REPO_ROOT, capture_output=True,
+                            text=True, check=False)
+    wall = time.perf_counter() - start
+    if result.returncode != 0:
+        raise RuntimeError(f"Ray's start-up failed:\n{result.stderr[-3000:]}")
+    phases = json.loads(result.stdout.strip().splitlines()[-1])
+    return {**phases, "total_s": sum(phases.values()), "process_wall_s": wall, "load_before": os.getloadavg()[0]}
+
+
 def measure_trial(root: Path) -> dict[str, Any]:
     """One whole Fig. 9 job with the basic launcher: its time, trials and seconds per trial."""
     out = root / "full"
@@ -89,7 +125,8 @@ def estimate(seconds_per_trial: float, trials_per_job: int, jobs: int, cores: in
     return math.ceil(jobs / cores) * (trials_per_job * seconds_per_trial + overhead_per_job_s)
 
 
-def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: int) -> str:
+def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: int,
+           ray_startup: list[dict[str, Any]] | None = None) -> str:
     lines = ["# Sweep launchers: overhead on 2 cores", "",
              f"The same {launchers[0]['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}, each job "
              f"`{' '.join(SMALL_JOB[1:4])}`) on {launchers[0]['workers']} workers. Overhead = wall − Σ job time / "
@@ -103,6 +140,18 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
         lines.append(f"| {m['round']} | {m['launcher']} | {m['wall_s']:.1f} | {m['job_seconds']:.1f} | "
                      f"{m['overhead_s']:.1f} | {m['overhead_per_job_s']:.2f} | {ratio} | "
                      f"{m['load_before']:.1f}, {m['load_after']:.1f} |")
+    joblib_walls = sorted(m["wall_s"] for m in launchers if m["launcher"] == "joblib")
+    if ray_startup:
+        lines += ["", "# Ray's fixed cost per sweep", "",
+                  "A fresh interpreter imports Ray, starts a local instance with the launcher's options, runs one "
+                  "trivial task per worker and stops it (module `rskills.bench.sweep_bench`, `RAY_STARTUP`).", "",
+                  "| import [s] | start [s] | first tasks [s] | shutdown [s] | total [s] | load before |",
+                  "|---:|---:|---:|---:|---:|---:|"]
+        lines += [f"| {r['import_s']:.2f} | {r['start_s']:.2f} | {r['first_tasks_s']:.2f} | {r['shutdown_s']:.2f} | "
+                  f"{r['total_s']:.2f} | {r['load_before']:.1f} |" for r in ray_startup]
+        if joblib_walls:
+            median = joblib_walls[len(joblib_walls) // 2]
+            lines += ["", f"10 % of joblib's wall time (median {median:.1f} s) is {0.1 * median:.1f} s."]
     if trial is not None:
         joblib = sorted(m["overhead_per_job_s"] for m in launchers if m["launcher"] == "joblib")
         overhead = max(joblib[len(joblib) // 2], 0.0) if joblib else 0.0
@@ -127,6 +176,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeats", type=int, default=1, help="rounds over the launchers (each round in turn, "
                         "so that a change of the machine's load falls on all of them)")
     parser.add_argument("--no-trial", action="store_true", help="skip the whole Fig. 9 job")
+    parser.add_argument("--ray-startup", type=int, default=2, metavar="N",
+                        help="times to measure Ray's fixed cost alone (0: not; needs the ray extra)")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = parser.parse_args(argv)
     unknown = sorted(set(args.launchers.split(",")) - set(LAUNCHERS))
@@ -139,15 +190,19 @@ def main(argv: list[str] | None = None) -> int:
             for name in args.launchers.split(","):
                 launchers.append({"round": round_, **measure_launcher(name, args.workers, root / str(round_))})
                 print(f"{name}: {launchers[-1]}", flush=True)
+        ray_startup = [measure_ray_startup(args.workers) for _ in range(args.ray_startup)] \
+            if "ray" in args.launchers.split(",") else []
+        for measured in ray_startup:
+            print(f"ray start-up: {measured}", flush=True)
         trial = None if args.no_trial else measure_trial(root)
     finally:
         shutil.rmtree(root, ignore_errors=True)
     jobs = 10 * 20
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "sweep.json").write_text(json.dumps(
-        {"launchers": launchers, "trial": trial, "machine": {"platform": platform.platform(),
-                                                             "python": sys.version.split()[0]}}, indent=2))
-    (args.out / "sweep.md").write_text(report(launchers, trial, jobs))
+        {"launchers": launchers, "ray_startup": ray_startup, "trial": trial,
+         "machine": {"platform": platform.platform(), "python": sys.version.split()[0]}}, indent=2))
+    (args.out / "sweep.md").write_text(report(launchers, trial, jobs, ray_startup))
     print(f"wrote {args.out / 'sweep.md'}")
     return 0
 

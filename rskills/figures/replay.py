@@ -1,20 +1,25 @@
 """A replay made for looking: :func:`rskills.logs.replay.replay` with what only the run's MJCF can draw.
 
-``python -m rskills.figures replay RUN [--save [OUT.rrd]] [--addr HOST:PORT] [--camera-trials N]`` (``make replay``;
-the viewer, the address and where ``--save`` writes are :mod:`rskills.logs.replay`'s). On top of the log's
-records (:mod:`rskills.logs.rerun_view`: trial timelines, joint panels one swing at a time, learning curves), a
-striker run's replay gets
+``python -m rskills.figures replay RUN [--save [OUT.rrd]] [--addr HOST:PORT] [--trial N] [--camera-trials N]``
+(``make replay``; the viewer, the address, where ``--save`` writes and ``--trial`` are :mod:`rskills.logs.replay`'s).
+On top of the log's records (:mod:`rskills.logs.rerun_view`: trial timelines, joint panels one swing at a time,
+learning curves), a striker run's replay gets
 
 - the arm as solids: the capsules and cylinders of its MJCF (rebuilt from the log's config,
   :mod:`rskills.figures.scene`), posed by the logged executed joints (forward kinematics, nothing simulated);
 - a camera stream ``camera/mujoco``: MuJoCo's rendering of the last ``N`` recorded trials (and the one Fig. 1
-  shows), frame by frame at :data:`CAMERA_FPS` of simulated time, beside the 3D view.
+  shows, and ``--trial``'s), frame by frame at :data:`CAMERA_FPS` of simulated time, beside the 3D view.
+
+The live view of a striker run (``logging.rerun=live``) gets the same, as the run goes (:func:`view_options`: the
+arm's solids, and every recorded trial's camera frames rendered when the trial ends), through the same
+:class:`~rskills.logs.rerun_view.RerunView`.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from pathlib import Path
 
 import mujoco
@@ -22,9 +27,9 @@ import numpy as np
 
 import rskills.logs.replay as log_replay
 from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
-from rskills.figures.trials import pick_trial, recorded_indices, recorded_trial
-from rskills.logs import LogReader
-from rskills.logs.rerun_view import RerunView, Solids
+from rskills.figures.trials import RecordedTrial, from_records, pick_trial, recorded_indices, recorded_trial
+from rskills.logs import LogReader, Record, Trial
+from rskills.logs.rerun_view import RerunView, Solids, TrialHook
 from rskills.sim import world
 
 CAMERA_FPS = 30.0
@@ -86,29 +91,69 @@ def camera_trials(reader: LogReader, n: int = CAMERA_TRIALS) -> list[int]:
     return sorted(chosen)
 
 
+def log_camera(view: RerunView, scene: Scene, camera: Camera, trial: RecordedTrial, fps: float = CAMERA_FPS) -> None:
+    """Render ``trial`` at ``fps`` frames per second of simulated time into the view's ``camera/mujoco``."""
+    times = np.arange(0.0, trial.duration + 1e-9, 1.0 / fps)
+    view.log_images("camera/mujoco", trial.time + times, trial_frames(scene, camera, trial, times),
+                    name="camera (MuJoCo)")
+
+
 def camera_stream(scene: Scene, trials: list[int], size: tuple[int, int] = CAMERA_SIZE, fps: float = CAMERA_FPS):
     """``extra(view, log)`` for :func:`rskills.logs.replay.replay`: renders ``trials`` into ``camera/mujoco``."""
 
     def extra(view: RerunView, log: LogReader) -> None:
         with Camera(scene, *size, shadows=False) as camera:
             for index in trials:
-                trial = recorded_trial(log, index)
-                times = np.arange(0.0, trial.duration + 1e-9, 1.0 / fps)
-                view.log_images("camera/mujoco", trial.time + times, trial_frames(scene, camera, trial, times),
-                                name="camera (MuJoCo)")
+                log_camera(view, scene, camera, recorded_trial(log, index), fps)
 
     return extra
 
 
-def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS) -> dict:
+def live_camera(scene: Scene, size: tuple[int, int] = CAMERA_SIZE, fps: float = CAMERA_FPS) -> TrialHook:
+    """``on_trial`` for a live :class:`~rskills.logs.rerun_view.RerunView`: renders each recorded trial (one with
+    an executed swing) into ``camera/mujoco`` when it ends. Where MuJoCo cannot render (no EGL), it warns once and
+    the run goes on without the camera: the view is optional, the log is what matters."""
+    failed: list[RenderError] = []
+
+    def on_trial(view: RerunView, trial: Trial, records: dict[str, Record]) -> None:
+        try:
+            recorded = from_records(trial, records)
+        except LookupError:  # not recorded, or no swing executed
+            return
+        if failed:
+            return
+        try:
+            with Camera(scene, *size, shadows=False) as camera:
+                log_camera(view, scene, camera, recorded, fps)
+        except RenderError as error:
+            failed.append(error)
+            warnings.warn(f"the live view goes on without its camera: {error}", RuntimeWarning, stacklevel=2)
+
+    return on_trial
+
+
+def view_options(config: dict) -> dict:
+    """``arm`` and ``on_trial`` of a live view of the run with the resolved ``config`` (its robot's MJCF); none if
+    the run is not of the simulated arm."""
+    try:
+        scene = Scene.from_config(config)
+    except ValueError:
+        return {}
+    return {"arm": arm_solids(scene), "on_trial": live_camera(scene)}
+
+
+def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS, trial: int | None = None) -> dict:
     """``arm`` and ``extra`` for :func:`rskills.logs.replay.replay` when ``run`` is a striker run (its config names a
-    simulated robot and it recorded trials; ``extra`` only then); none for the others (an imitation figure)."""
+    simulated robot and it recorded trials; ``extra`` only then); none for the others (an imitation figure).
+    ``trial``, if recorded, is among the camera's trials."""
     log = LogReader(log_replay.resolve_log(run))
     try:
         scene = Scene.from_config(log.config())
     except ValueError:  # not a run of the simulated arm
         return {}
     trials = camera_trials(log, camera_trials_n)
+    if trial is not None and trial in recorded_indices(log):
+        trials = sorted({*trials, trial})
     return {"arm": arm_solids(scene), "extra": camera_stream(scene, trials) if trials else None}
 
 
@@ -117,18 +162,22 @@ def table_and_net() -> dict:
     return world.scene_boxes()
 
 
-def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS) -> Path | None:
+def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS,
+           trial: int | None = None) -> Path | None:
     """Replay ``run`` (directory or ``.mcap``) into the ``.rrd`` file ``save`` (a viewer if None) with the arm's
-    solids and the camera stream when it is a striker run."""
-    return log_replay.replay(run, save, scene=table_and_net(), **options(run, camera_trials_n))
+    solids and the camera stream when it is a striker run; opening on ``trial``'s own timeline if given."""
+    return log_replay.replay(run, save, scene=table_and_net(), trial=trial, **options(run, camera_trials_n, trial))
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(add_help=False)
     parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS)
+    parser.add_argument("--trial", type=int, default=None)
     args, rest = parser.parse_known_args(sys.argv[1:] if argv is None else argv)
+    if args.trial is not None:
+        rest += ["--trial", str(args.trial)]
     try:
-        return log_replay.main(rest, table_and_net(), lambda run: options(run, args.camera_trials),
+        return log_replay.main(rest, table_and_net(), lambda run: options(run, args.camera_trials, args.trial),
                                prog="python -m rskills.figures replay [--camera-trials N]")
     except RenderError as error:
         print(f"error: {error}", file=sys.stderr)

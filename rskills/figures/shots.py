@@ -1,12 +1,13 @@
 """Screenshots of Rerun replays as a user sees them: Rerun's web viewer in headless Chromium.
 
-``python -m rskills.figures shots RUN OUT.jpg [--layout striker|tracking|imitation]`` (``make replay-shots`` for fig4,
-fig11 and a Fig. 9 run) replays the run (:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the
-recording (``rerun rrd optimize``: a few hundred chunks rather than thousands, which the web viewer loads far
-faster), serves it with ``rerun --serve-web --bind 127.0.0.1``, opens the viewer in headless Chromium (the Debian
-package ``chromium``; WebGL through SwiftShader on the CPU) with a fresh profile, waits until the viewer has drawn
-the recording (:func:`has_content` in the layout's 3D view region, and shots alike), and saves a screenshot.
-Chromium is driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client).
+``python -m rskills.figures shots RUN OUT.jpg [--layout striker|tracking|imitation] [--trial N|pick]``
+(``make replay-shots``: fig4, fig11 and a Fig. 9 run, the latter also on one trial's own timeline) replays the run
+(:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the recording (``rerun rrd optimize``: a few hundred
+chunks rather than thousands, which the web viewer loads far faster), serves it with ``rerun --serve-web --bind
+127.0.0.1``, opens the viewer in headless Chromium (a system package, :data:`INSTALL`; WebGL through SwiftShader on
+the CPU) with a fresh profile, waits until the viewer has drawn the recording (:func:`has_content` in the layout's 3D
+view region, and shots alike), and saves a screenshot. Chromium is driven through its DevTools protocol
+(``--remote-debugging-port``, the ``websockets`` client). ``--check`` only checks that Chromium is installed.
 """
 
 from __future__ import annotations
@@ -30,15 +31,22 @@ from urllib.parse import quote
 
 import numpy as np
 
+from rskills.figures.replay import replay
+from rskills.figures.trials import pick_trial
+from rskills.logs import LogReader
+from rskills.logs.replay import resolve_log
+
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-angle=swiftshader",
                   "--enable-unsafe-swiftshader", "--disable-background-networking", "--disable-component-update",
                   "--disable-sync", "--no-first-run", "--hide-scrollbars")
 WINDOW = (1440, 900)
 """Browser window [px], width and height."""
-LAYOUTS = {"striker": (0.42, 0.06, 1.0, 0.45), "tracking": (0.05, 0.06, 0.95, 0.9), "imitation": (0.0, 0.05, 1.0, 0.95)}
+LAYOUTS = {"striker": (0.42, 0.06, 1.0, 0.45), "trial": (0.42, 0.06, 1.0, 0.95), "tracking": (0.05, 0.06, 0.95, 0.9),
+           "imitation": (0.0, 0.05, 1.0, 0.95)}
 """Where the 3D view (and the camera beside it) sits in a replay's layout, (left, top, right, bottom) as fractions of
-the window: a striker run's (joint panels on the left), a tracked throw's (the 3D view alone); an imitation run has
-no 3D view, so the whole page."""
+the window: a striker run's (joint panels on the left, the learning curve under the 3D view), one trial's on its own
+timeline (no learning curve: the 3D view is as tall as the window), a tracked throw's (the 3D view alone); an
+imitation run has no 3D view, so the whole page."""
 VIEW_3D = LAYOUTS["striker"]
 TIMEOUT = 480.0
 """Seconds to wait for the viewer to draw the recording (minutes for a Fig. 9 run on 2 busy cores)."""
@@ -46,19 +54,30 @@ STABLE = 2
 """Consecutive unchanged shots that say the viewer has finished loading."""
 
 
-def find_chromium() -> str:
+BROWSERS = ("chromium", "chromium-browser", "google-chrome")
+"""The executables looked for on ``PATH``, in this order."""
+INSTALL = ("no Chromium found (looked for chromium, chromium-browser and google-chrome on PATH): install it, e.g. "
+           "`sudo apt-get install -y chromium` on Debian (`chromium-browser` on Ubuntu), then rerun")
+"""What to do without a browser (``make replay-shots`` and the browser test say it)."""
+
+
+def find_chromium() -> str | None:
+    """The Chromium executable (None if none of :data:`BROWSERS` is on ``PATH``)."""
+    return next((path for path in map(shutil.which, BROWSERS) if path), None)
+
+
+def require_chromium() -> str:
     """The Chromium executable.
 
     Raises
     ------
     FileNotFoundError
-        If none is installed, naming the package.
+        If none is installed, saying how to install one (:data:`INSTALL`).
     """
-    for name in ("chromium", "chromium-browser", "google-chrome"):
-        path = shutil.which(name)
-        if path:
-            return path
-    raise FileNotFoundError("no Chromium found: install the Debian package `chromium` (apt-get install chromium)")
+    path = find_chromium()
+    if path is None:
+        raise FileNotFoundError(INSTALL)
+    return path
 
 
 def has_content(image: np.ndarray, region: tuple[float, float, float, float] = VIEW_3D,
@@ -149,7 +168,7 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
     with tempfile.TemporaryDirectory(prefix="rskills-chromium-") as profile, \
             _process([rerun, "--serve-web", "--bind", "127.0.0.1", "--web-viewer-port", str(web), "--port",
                       str(grpc), str(rrd)]), \
-            _process([find_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
+            _process([require_chromium(), *CHROMIUM_FLAGS, f"--user-data-dir={profile}",
                       f"--remote-debugging-port={debug}", f"--window-size={WINDOW[0]},{WINDOW[1]}", "about:blank"]):
         _wait_http(f"http://127.0.0.1:{web}/", 30)
         pages = json.loads(_wait_http(f"http://127.0.0.1:{debug}/json", 30))
@@ -181,31 +200,42 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
     return ok
 
 
-def recording(run: Path, out: Path) -> Path:
-    """The compacted Rerun recording of ``run`` (run directory, ``.mcap`` or ``.rrd``) written to ``out``."""
+def recording(run: Path, out: Path, trial: str | int | None = None) -> Path:
+    """The compacted Rerun recording of ``run`` (run directory, ``.mcap`` or ``.rrd``) written to ``out``, opening
+    on ``trial``'s own timeline if given (``"pick"``: the trial Fig. 1 shows, :func:`~.trials.pick_trial`)."""
     rerun = str(Path(sys.executable).with_name("rerun"))
     with tempfile.TemporaryDirectory(prefix="rskills-replay-") as tmp:
         raw = run
         if run.suffix != ".rrd":
-            from rskills.figures.replay import replay
-
-            raw = replay(run, Path(tmp) / "raw.rrd")
+            if trial == "pick":
+                trial = pick_trial(LogReader(resolve_log(run)))
+            raw = replay(run, Path(tmp) / "raw.rrd", trial=None if trial is None else int(trial))
         subprocess.run([rerun, "rrd", "optimize", str(raw), "-o", str(out)], check=True, capture_output=True)
     return out
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures shots", description=__doc__.splitlines()[0])
-    parser.add_argument("run", type=Path, help="run directory, .mcap log or .rrd recording")
-    parser.add_argument("out", type=Path, help="screenshot (.png or .jpg)")
+    parser.add_argument("run", type=Path, nargs="?", help="run directory, .mcap log or .rrd recording")
+    parser.add_argument("out", type=Path, nargs="?", help="screenshot (.png or .jpg)")
+    parser.add_argument("--check", action="store_true",
+                        help="only check that Chromium is installed (exit 2 and say how to install it if not)")
     parser.add_argument("--layout", choices=sorted(LAYOUTS), default="striker",
                         help="the replay's layout: where to look for the 3D view's content")
+    parser.add_argument("--trial", default=None, metavar="N|pick",
+                        help="open the replay on recorded trial N's own timeline (pick: the one Fig. 1 shows)")
     args = parser.parse_args(argv)
+    if not args.check and (args.run is None or args.out is None):
+        parser.error("RUN and OUT are required (or --check)")
     try:
+        browser = require_chromium()  # before the replay, which takes a while
+        if args.check:
+            print(f"Chromium: {browser}")
+            return 0
         with tempfile.TemporaryDirectory(prefix="rskills-shots-") as tmp:
-            rrd = recording(args.run, Path(tmp) / "replay.rrd")
+            rrd = recording(args.run, Path(tmp) / "replay.rrd", args.trial)
             ok = screenshot(rrd, args.out, region=LAYOUTS[args.layout])
-    except (FileNotFoundError, TimeoutError, subprocess.CalledProcessError) as error:
+    except (FileNotFoundError, LookupError, ValueError, TimeoutError, subprocess.CalledProcessError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     print(f"wrote {args.out}" + ("" if ok else " (WARNING: the viewer had drawn nothing there yet)"))

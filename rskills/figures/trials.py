@@ -7,11 +7,12 @@ record time. :func:`recorded_trial` gathers one trial's records; :func:`pick_tri
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
-from rskills.logs import LogReader
+from rskills.logs import LogReader, Record, Trial
 
 TOPIC = "/trial"
 """Where :func:`rskills.sim.trial.run_trial` records a trial."""
@@ -106,10 +107,28 @@ def recorded_trial(reader: LogReader, index: int) -> RecordedTrial:
         recorded = recorded_indices(reader)
         raise LookupError(f"{reader.path}: trial {index} was not recorded (executed and recorded: "
                           f"{recorded[:10]}{' ...' if len(recorded) > 10 else ''}; see experiment.record_trials)")
-    executed = _one(reader, f"{TOPIC}/executed", trial.time)
-    planned = _one(reader, f"{TOPIC}/planned", trial.time)
-    ball = _one(reader, f"{TOPIC}/ball", trial.time)
-    return RecordedTrial(index, trial.time, dict(trial.outcome), np.asarray(executed.t, float),
+    records = {topic: _one(reader, topic, trial.time) for topic in TRIAL_TOPICS}
+    return from_records(trial, records)
+
+
+TRIAL_TOPICS = (f"{TOPIC}/executed", f"{TOPIC}/planned", f"{TOPIC}/ball")
+"""The records of a recorded trial besides its ``/trials`` outcome."""
+
+
+def from_records(trial: Trial, records: Mapping[str, Record]) -> RecordedTrial:
+    """A recorded trial from its ``/trials`` record and its other records by topic (:data:`TRIAL_TOPICS`; a
+    live view has them as the run writes them).
+
+    Raises
+    ------
+    LookupError
+        If one of :data:`TRIAL_TOPICS` is missing (the trial was not recorded, or not executed).
+    """
+    missing = [topic for topic in TRIAL_TOPICS if topic not in records]
+    if missing:
+        raise LookupError(f"trial {trial.index}: no {', '.join(missing)} record")
+    executed, planned, ball = (records[topic] for topic in TRIAL_TOPICS)
+    return RecordedTrial(trial.index, trial.time, dict(trial.outcome), np.asarray(executed.t, float),
                          np.asarray(executed.q, float), np.asarray(planned.t, float), np.asarray(planned.q, float),
                          np.asarray(ball.arrays["t"], float), np.asarray(ball.arrays["position"], float))
 

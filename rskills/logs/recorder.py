@@ -87,6 +87,9 @@ class Recorder:
         Rerun file for ``rerun="file"``; default ``path`` with suffix ``.rrd``.
     scene : dict, optional
         Static boxes the Rerun view draws (:class:`~rskills.logs.rerun_view.RerunView`).
+    view : dict, optional
+        Further options of the Rerun view (``arm``, ``on_trial``: what the caller can draw that the logs cannot,
+        e.g. :func:`rskills.figures.replay.view_options`).
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
     compression : {"lz4", "zstd", "none"}
@@ -98,7 +101,8 @@ class Recorder:
     def __init__(self, path: str | Path, *, experiment: str, config: Mapping[str, Any], seed: int,
                  rerun: Literal["off", "live", "file"] = "off", rrd_path: str | Path | None = None,
                  chunk_size: int = DEFAULT_CHUNK_SIZE, compression: str = "lz4",
-                 rerun_addr: str = viewer.DEFAULT_ADDRESS, scene: dict | None = None) -> None:
+                 rerun_addr: str = viewer.DEFAULT_ADDRESS, scene: dict | None = None,
+                 view: dict | None = None) -> None:
         if rerun not in ("off", "live", "file"):
             raise ValueError(f"Recorder: rerun must be 'off', 'live' or 'file', got {rerun!r}")
         if compression not in COMPRESSIONS:
@@ -121,11 +125,11 @@ class Recorder:
         self._view = self._rr = None
         self.rrd_path: Path | None = None
         if rerun != "off":
-            self._start_rerun(rerun, experiment, int(seed), rrd_path, rerun_addr, scene)
+            self._start_rerun(rerun, experiment, int(seed), rrd_path, rerun_addr, scene, view or {})
 
     # ----------------------------------------------------------------- rerun
     def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
-                     address: str, scene: dict | None) -> None:
+                     address: str, scene: dict | None, view: dict) -> None:
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":
@@ -141,7 +145,7 @@ class Recorder:
                           f"replays later: python -m rskills.logs.replay {self.path.parent})", RuntimeWarning,
                           stacklevel=3)
             return
-        self._rr, self._view = rec, RerunView(rec, scene)
+        self._rr, self._view = rec, RerunView(rec, scene, **view)
 
     # ----------------------------------------------------------------- core
     def _channel(self, topic: str, rtype: str) -> int:
@@ -310,6 +314,13 @@ class Recorder:
                 if out[k].dtype.kind not in "biuf":
                     raise ValueError(f"{topic}: outcome '{k}' must be numeric or bool, got {out[k].dtype}")
         self.write(m.Trial(topic, float(time), int(index), out))
+
+    def begin_trial(self, time: float, index: int, epoch: int | None = None) -> None:
+        """Trial ``index`` (of ``epoch``) starts at record time ``time`` [s]: the Rerun view, if any, gives the
+        trial's records its timelines as they come (:meth:`~rskills.logs.rerun_view.RerunView.begin_trial`). Writes
+        nothing to the log: its ``/trials`` record, written when the trial ends, says the same."""
+        if self._view is not None:
+            self._view.begin_trial(float(time), int(index), epoch)
 
     # ----------------------------------------------------------------- lifetime
     def close(self, status: str = "complete") -> None:

@@ -1,10 +1,13 @@
-"""Replay a run's MCAP log in Rerun: ``python -m rskills.logs.replay RUN [--save [OUT.rrd]] [--addr HOST:PORT]``.
+"""Replay a run's MCAP log in Rerun: ``python -m rskills.logs.replay RUN [--save [OUT.rrd]] [--addr HOST:PORT]
+[--trial N]``.
 
 ``RUN`` is a run directory holding ``log.mcap``, or an ``.mcap`` file. Without ``--save`` the recording goes to a
 viewer at ``--addr`` (default 127.0.0.1:9876: one listening there, or the venv's viewer started there,
 :mod:`rskills.logs.viewer`); where no viewer window can open (no display) it is written to the run's
 ``replay.rrd`` instead, and the command says how to open it. With ``--save`` it is written to a ``.rrd`` file: the
-run's ``replay.rrd`` by default, a bare file name goes into the run's directory, a path is taken as it is.
+run's ``replay.rrd`` by default, a bare file name goes into the run's directory, a path is taken as it is. With
+``--trial N`` the viewer opens on recorded trial N's own timeline (its swing, scene and camera against the time since
+its throw, :meth:`~rskills.logs.rerun_view.RerunView.blueprint`) rather than on the whole run's ``time``.
 """
 
 from __future__ import annotations
@@ -53,7 +56,7 @@ def save_path(run: str | Path, save: str | Path | None = None) -> Path:
 
 def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewer.DEFAULT_ADDRESS,
            scene: dict | None = None, arm: ArmSolids | None = None,
-           extra: Callable[[RerunView, LogReader], None] | None = None) -> Path | None:
+           extra: Callable[[RerunView, LogReader], None] | None = None, trial: int | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
 
     A run with ``/trials`` gets the trial timelines (:class:`~rskills.logs.rerun_view.TrialClock`).
@@ -73,6 +76,8 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
         Draws the arm from its executed joints (the caller knows its geometry; e.g. :mod:`rskills.figures.replay`).
     extra : callable, optional
         ``extra(view, log)`` logs more (e.g. rendered camera frames) after the records, before the blueprint.
+    trial : int, optional
+        Open on this recorded trial's own timeline (default: the whole run's ``time``).
 
     Returns
     -------
@@ -83,8 +88,12 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     ------
     rskills.logs.viewer.ViewerUnavailable
         Without ``save``, if no viewer listens at ``address`` and none can start.
+    ValueError
+        If ``trial`` was not recorded.
     """
     log = LogReader(resolve_log(mcap_path))
+    if trial is not None and trial not in {r.index for r in log.trials()}:
+        raise ValueError(f"{log.path}: no trial {trial} in /trials")
     rec = rr.RecordingStream("rskills", recording_id=f"{log.experiment}-seed{log.seed}")
     if save is not None:
         save = Path(save)
@@ -99,9 +108,11 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
         view.log(record)
     if extra is not None:
         extra(view, log)
-    view.send_blueprint()
-    rec.flush()
-    rec.disconnect()
+    try:
+        view.send_blueprint(trial)
+    finally:
+        rec.flush()
+        rec.disconnect()
     return save
 
 
@@ -115,6 +126,8 @@ def main(argv: list[str] | None = None, scene: dict | None = None, options: Call
                         help=f"write a .rrd file instead of sending to a viewer (default: the run's {REPLAY_NAME}; "
                              "a bare name goes into the run's directory)")
     parser.add_argument("--addr", default=viewer.DEFAULT_ADDRESS, help="the viewer's host:port (default %(default)s)")
+    parser.add_argument("--trial", type=int, default=None, metavar="N",
+                        help="open on recorded trial N's own timeline (time since its throw)")
     args = parser.parse_args(argv)
     try:
         resolve_log(args.run)
@@ -127,11 +140,13 @@ def main(argv: list[str] | None = None, scene: dict | None = None, options: Call
         print(f"no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no viewer window: writing {save} instead")
     more = options(args.run) if options is not None else {}
     try:
-        out = replay(args.run, save, args.addr, scene, **more)
+        out = replay(args.run, save, args.addr, scene, trial=args.trial, **more)
     except viewer.ViewerUnavailable as error:
         save = save_path(args.run)
         print(f"no viewer ({error}): writing {save} instead")
-        out = replay(args.run, save, scene=scene, **more)
+        out = replay(args.run, save, scene=scene, trial=args.trial, **more)
+    except ValueError as error:  # a trial that was not recorded
+        parser.error(str(error))
     if out is not None:
         print(f"wrote {out}; open it with `{viewer.executable_hint()} {out}` on a machine with a display")
     else:

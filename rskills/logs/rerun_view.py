@@ -23,15 +23,19 @@ its first component if that equals the root, so ``/trials`` logs under ``trials/
   the net of ``rskills.sim.world.scene_boxes()``) as static ``rr.Boxes3D`` at ``world/scene/<name>``
 
 Timeline ``time`` is a duration in seconds of simulated time. Given a :class:`TrialClock` (the replay builds one
-from ``/trials``), every record of a trial also gets timelines ``trial`` (sequence: its index) and ``throw_time``
-(duration since that trial's throw), and per-epoch metrics are placed at the end of their epoch's last trial on
-``time`` (and at its index on ``trial``). For a striker run the joint panels then show a window of
-:data:`SWING_WINDOW` around the time cursor, one swing at a time, with the planned swing's end (the hit) marked
-(``trajectories/<planned topic>/hit/{angle,velocity,acceleration}``).
+from ``/trials``; the live view grows one as the run announces its trials, :meth:`RerunView.begin_trial`), every
+record of a trial also gets timelines ``trial`` (sequence: its index) and the trial's own, ``trial NNNNN``
+(:func:`trial_timeline`: the duration since that trial's throw, on which no other trial has data), and per-epoch
+metrics are placed at the end of their epoch's last trial on ``time`` (and at its index on ``trial``). The joint
+panels of a striker run show one swing at a time, planned against executed, with the planned swing's end (the hit)
+marked (``trajectories/<planned topic>/hit/{angle,velocity,acceleration}``): on ``time``, a window of
+:data:`SWING_WINDOW` around the time cursor; on a trial's own timeline, that swing alone against the time since
+its throw, beside the 3D view and the camera of that trial (:meth:`RerunView.blueprint` with ``trial``).
 
 What the logs cannot draw by themselves is given by the caller (this layer knows no MJCF): ``arm`` turns executed
-joints into solids (:class:`Solids`, logged at ``world/<topic>/solids/<kind>``), and :meth:`RerunView.log_images`
-adds an image stream (e.g. a rendered camera) beside the 3D view.
+joints into solids (:class:`Solids`, logged at ``world/<topic>/solids/<kind>``), :meth:`RerunView.log_images`
+adds an image stream (e.g. a rendered camera) beside the 3D view, and ``on_trial`` is called live with each trial's
+records when the trial ends (e.g. to render its camera frames).
 """
 
 from __future__ import annotations
@@ -79,7 +83,7 @@ GAP = 1e-3
 
 @dataclass(frozen=True)
 class TrialClock:
-    """Where each trial starts in record time, to give its records the ``trial`` and ``throw_time`` timelines.
+    """Where each trial starts in record time, to give its records the ``trial`` timeline and their own.
 
     Attributes
     ----------
@@ -94,6 +98,11 @@ class TrialClock:
     starts: np.ndarray
     indices: np.ndarray
     epochs: np.ndarray | None = None
+
+    def with_trial(self, start: float, index: int, epoch: int | None = None) -> TrialClock:
+        """This clock and trial ``index`` thrown at record time ``start`` [s] (after the others)."""
+        epochs = None if self.epochs is None or epoch is None else np.append(self.epochs, int(epoch))
+        return TrialClock(np.append(self.starts, float(start)), np.append(self.indices, int(index)), epochs)
 
     @classmethod
     def from_trials(cls, trials: Sequence[Trial]) -> TrialClock | None:
@@ -142,6 +151,14 @@ class Solids:
 
 ArmSolids = Callable[[np.ndarray], list[Solids]]
 """``arm(q)``: the arm's solids at joints ``q`` (K, D) [rad]."""
+TrialHook = Callable[["RerunView", Trial, dict[str, Record]], None]
+"""``on_trial(view, trial, records)``: a live trial has ended (its ``/trials`` record), with its other records by
+topic (those at the trial's record time)."""
+
+
+def trial_timeline(index: int) -> str:
+    """The name of trial ``index``'s own timeline (the duration since its throw), sorting in trial order."""
+    return f"trial {index:05d}"
 
 
 def child(path: str, *names: str) -> str:
@@ -187,17 +204,23 @@ class RerunView:
         Static boxes [m] drawn with a table-tennis log (the table and the net: ``rskills.sim.world.scene_boxes()``,
         given by the caller, as the logs do not depend on the simulator); none by default.
     clock : TrialClock, optional
-        The run's trials (module docstring); without it every record is on ``time`` only (the live view).
+        The run's trials (module docstring); without it every record is on ``time`` only, unless the run announces
+        its trials as it goes (:meth:`begin_trial`, the live view).
     arm : ArmSolids, optional
         Draws the arm as solids from each executed 6-DOF trajectory (thinned to :data:`SOLID_RATE`).
+    on_trial : TrialHook, optional
+        Called when a trial announced by :meth:`begin_trial` ends (live).
     """
 
     def __init__(self, recording: rr.RecordingStream, scene: dict | None = None, clock: TrialClock | None = None,
-                 arm: ArmSolids | None = None) -> None:
+                 arm: ArmSolids | None = None, on_trial: TrialHook | None = None) -> None:
         self.recording = recording
         self.scene = dict(scene or {})
         self.clock = clock
         self.arm = arm
+        self.on_trial = on_trial
+        self.current: dict[str, Record] = {}  # the live trial's records, by topic
+        self.trial_timelines: set[int] = set()  # trials with records on their own timeline
         self.trajectory_bases: list[str] = []
         self.hit_bases: list[str] = []
         self.styled: set[str] = set()  # entities whose series style was logged
@@ -211,6 +234,16 @@ class RerunView:
         self.scene_logged = False
 
     # ----------------------------------------------------------------- timelines
+    def begin_trial(self, start: float, index: int, epoch: int | None = None) -> None:
+        """Trial ``index`` (of ``epoch``) is thrown at record time ``start`` [s]: the live view's clock grows, so
+        that the trial's records get its timelines as they come (a replay has its clock from ``/trials``)."""
+        if self.clock is None:
+            self.clock = TrialClock(np.array([float(start)]), np.array([int(index)]),
+                                    None if epoch is None else np.array([int(epoch)]))
+        else:
+            self.clock = self.clock.with_trial(start, index, epoch)
+        self.current = {}
+
     def _trial_of(self, record: Record) -> tuple[int, float] | None:
         if self.clock is None or isinstance(record, Metrics) or (isinstance(record, Trial) and
                                                                  record.topic == "/trials"):
@@ -218,13 +251,18 @@ class RerunView:
         return self.clock.locate(record.time)
 
     def _set_times(self, time: float, trial: tuple[int, float] | None) -> None:
-        """Set ``time`` (and, for a record of a trial, ``trial`` and ``throw_time``) for the next rr.log calls."""
+        """Set ``time`` (and, for a record of a trial, ``trial`` and its own) for the next rr.log calls."""
         rec = self.recording
         rec.reset_time()
         rec.set_time("time", duration=time)
         if trial is not None:
             rec.set_time("trial", sequence=trial[0])
-            rec.set_time("throw_time", duration=time - trial[1])
+            rec.set_time(self._own(trial[0]), duration=time - trial[1])
+
+    def _own(self, index: int) -> str:
+        """Trial ``index``'s own timeline, noted for the blueprint."""
+        self.trial_timelines.add(index)
+        return trial_timeline(index)
 
     def _columns(self, time: float, t: np.ndarray, trial: tuple[int, float] | None) -> list[rr.TimeColumn]:
         """Time columns for samples at ``time + t`` (K,) [s]."""
@@ -232,7 +270,7 @@ class RerunView:
         columns = [rr.TimeColumn("time", duration=time + t)]
         if trial is not None:
             columns += [rr.TimeColumn("trial", sequence=np.full(len(t), trial[0], dtype=np.int64)),
-                        rr.TimeColumn("throw_time", duration=time - trial[1] + t)]
+                        rr.TimeColumn(self._own(trial[0]), duration=time - trial[1] + t)]
         return columns
 
     # ----------------------------------------------------------------- records
@@ -242,6 +280,13 @@ class RerunView:
         self.types.add(record.TYPE)
         topic = record.topic
         trial = self._trial_of(record)
+        if self.on_trial is not None and self.clock is not None:
+            if isinstance(record, Trial) and topic == "/trials":
+                records, self.current, streams = self.current, {}, len(self.images)
+                self.on_trial(self, record, records)
+                changed = changed or len(self.images) > streams  # e.g. the camera's first frames
+            elif trial is not None and abs(record.time - trial[1]) < MATCH:
+                self.current[topic] = record
         if isinstance(record, Trajectory):
             base = under("trajectories", topic, record.label)
             if base not in self.trajectory_bases:
@@ -460,11 +505,12 @@ class RerunView:
                 self.recording.log(child(root, name), rr.Scalars(float(v)))
 
     # ----------------------------------------------------------------- blueprint
-    def _joint_views(self) -> list:
-        """Angle, velocity and acceleration panels: every trajectory and hit marker, one swing at a time (a window
-        of ±:data:`SWING_WINDOW` around the time cursor) when the run has trials."""
+    def _joint_views(self, trial: int | None = None) -> list:
+        """Angle, velocity and acceleration panels: every trajectory and hit marker, one swing at a time when the
+        run has trials (a window of ±:data:`SWING_WINDOW` around the time cursor on ``time``; on a trial's own
+        timeline, ``trial``'s, there is only that swing)."""
         window = axis = None
-        if self.clock is not None:
+        if self.clock is not None and trial is None:
             start = rrb.TimeRangeBoundary.cursor_relative(seconds=-SWING_WINDOW)
             end = rrb.TimeRangeBoundary.cursor_relative(seconds=SWING_WINDOW)
             window = rrb.VisibleTimeRange("time", start=start, end=end)
@@ -474,13 +520,27 @@ class RerunView:
                                    time_ranges=window, axis_x=axis)
                 for name, _attr, unit in DERIVATIVES]
 
-    def blueprint(self) -> rrb.Blueprint:
+    def blueprint(self, trial: int | None = None) -> rrb.Blueprint:
         """Joint panels for trajectories; a 3D view if ball data were logged, beside any image stream; per-epoch
         rates on 0–1; counts, other metrics and learner samples' costs in tabs of their own. A metric logged once
-        (a claim) draws no curve, so it gets no panel."""
+        (a claim) draws no curve, so it gets no panel.
+
+        With ``trial`` (one of :attr:`trial_timelines`), the viewer opens on that trial's own timeline: its swing,
+        its 3D scene and its camera only, against the time since its throw; the run's panels (learning curve,
+        counts, learner), which have no data there, are left out.
+
+        Raises
+        ------
+        ValueError
+            If ``trial`` has no records of its own (it was not recorded).
+        """
+        if trial is not None and trial not in self.trial_timelines:
+            shown = sorted(self.trial_timelines)
+            raise ValueError(f"trial {trial} has no recorded records to show on a timeline of its own (recorded: "
+                             f"{shown[:10]}{' ...' if len(shown) > 10 else ''})")
         views: list = []
         if self.trajectory_bases:
-            views.append(rrb.Vertical(*self._joint_views()))
+            views.append(rrb.Vertical(*self._joint_views(trial)))
         side: list = []
         shares: list[float] = []
         spatial: list = []
@@ -490,8 +550,12 @@ class RerunView:
             # the ball's points up to the cursor (a trial's, when the run has trials), not only the latest
             start = rrb.TimeRangeBoundary.infinite() if self.clock is None \
                 else rrb.TimeRangeBoundary.cursor_relative(seconds=-SWING_WINDOW)
-            trail = rrb.VisibleTimeRanges([rrb.VisibleTimeRange(
-                "time", start=start, end=rrb.TimeRangeBoundary.cursor_relative(seconds=0.0))])
+            now = rrb.TimeRangeBoundary.cursor_relative(seconds=0.0)
+            ranges = [rrb.VisibleTimeRange("time", start=start, end=now)]
+            if trial is not None:  # on the trial's own timeline: everything of it since the throw
+                ranges.append(rrb.VisibleTimeRange(trial_timeline(trial), start=rrb.TimeRangeBoundary.infinite(),
+                                                   end=now))
+            trail = rrb.VisibleTimeRanges(ranges)
             spatial.append(rrb.Spatial3DView(name="world", origin="world", eye_controls=eye,
                                              overrides={path: [trail] for path in self.trails}))
         spatial += [rrb.Spatial2DView(name=name, origin=path) for path, name in self.images]
@@ -499,7 +563,8 @@ class RerunView:
             side.append(rrb.Horizontal(*spatial, column_shares=[3] + [2] * (len(spatial) - 1))
                         if len(spatial) > 1 else spatial[0])
             shares.append(3.0)
-        paths = {group: [p for p in listed if self.points.get(p, 0) > 1] for group, listed in self.metric_paths.items()}
+        paths = {group: [p for p in listed if self.points.get(p, 0) > 1 and trial is None]
+                 for group, listed in self.metric_paths.items()}
         whole = rrb.TimeAxis(view_range=rrb.TimeRange(start=rrb.TimeRangeBoundary.infinite(),
                                                       end=rrb.TimeRangeBoundary.infinite()))
         legend = rrb.PlotLegend(corner=rrb.components.Corner2D.RightBottom)
@@ -512,7 +577,7 @@ class RerunView:
         tabs = [rrb.TimeSeriesView(name=title, origin="/", contents=[f"+ {p}" for p in paths[group]], axis_x=whole,
                                    plot_legend=legend)
                 for group, title in (("counts", "counts"), ("other", "metrics")) if paths[group]]
-        if self.learner_records > 1:
+        if self.learner_records > 1 and trial is None:
             tabs.append(rrb.TimeSeriesView(name="learner", origin="learner", axis_x=whole))
         if tabs:
             side.append(rrb.Tabs(*tabs) if len(tabs) > 1 else tabs[0])
@@ -522,10 +587,11 @@ class RerunView:
         if not views:
             return rrb.Blueprint(auto_views=True)
         layout = rrb.Horizontal(*views, column_shares=[2, 3] if len(views) == 2 else None)
+        timeline = "time" if trial is None else trial_timeline(trial)
         panels = [rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-                  rrb.TimePanel(state="collapsed", timeline="time")]
+                  rrb.TimePanel(state="collapsed", timeline=timeline)]
         return rrb.Blueprint(layout, *panels)
 
-    def send_blueprint(self) -> None:
-        """Send the current blueprint to the recording."""
-        self.recording.send_blueprint(self.blueprint())
+    def send_blueprint(self, trial: int | None = None) -> None:
+        """Send the current blueprint (:meth:`blueprint`) to the recording."""
+        self.recording.send_blueprint(self.blueprint(trial))

@@ -191,6 +191,7 @@ class LearningLoop:
         trial_recorder = None
         if recorded:
             trial_recorder = recorder if self.record_every == 1 else Thinned(recorder, self.record_every)
+        recorder.begin_trial(t, index, epoch)
         outcome = self.striker.play(throw, plan, trial_recorder, record_every=self.record_every, index=index, time=t)
         recorder.trial(t, index, epoch=epoch, test=int(testing), hit=outcome.hit, success=outcome.success,
                        returned=outcome.returned, cost=float(outcome.cost), executed=outcome.executed,

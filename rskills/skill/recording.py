@@ -1,7 +1,7 @@
 """Recorders for the loop: :class:`Thinned`, which keeps every ``every``-th sample of a planned swing.
 
 A recorder is anything with :class:`rskills.logs.Recorder`'s methods (``trajectory``, ``arrays``, ``trial``,
-``metrics``, ``learner_sample``); the skill layer only calls them.
+``begin_trial``, ``metrics``, ``learner_sample``); the skill layer only calls them.
 """
 
 from __future__ import annotations

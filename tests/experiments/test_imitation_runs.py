@@ -9,7 +9,7 @@ from mcap.reader import make_reader
 from paths import ROOT, compose, run
 
 from experiments.run import run_experiment
-from rskills.figures import FIGURES, MissingRunError
+from rskills.figures.registry import FIGURES, MissingRunError
 from rskills.figures.save import save
 from rskills.logs import LogReader
 

@@ -11,7 +11,8 @@ import pytest
 from sweeps import JOBS, logs, sweep
 from test_striker_resume import content
 
-from rskills.figures import FIGURES, sweep_summary
+from rskills.figures import sweep_summary
+from rskills.figures.registry import FIGURES
 from rskills.figures.sweep_summary import FINISHED, INTERRUPTED, MISSING, summarize
 
 pytestmark = pytest.mark.slow  # subprocess sweeps

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from paths import run
 
-from rskills.figures import FIGURES
+from rskills.figures.registry import FIGURES
 from rskills.figures.save import save
 
 

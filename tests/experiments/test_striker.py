@@ -79,7 +79,7 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
 
 
 def test_fig9_is_drawn_from_one_run_per_lambda(tmp_path):
-    from rskills.figures import FIGURES
+    from rskills.figures.registry import FIGURES
 
     readers = [run(tmp_path / f"lam{lam}", "experiment=fig9", f"learner.lam={lam}", "experiment.epochs=1",
                    "experiment.train_throws=4", "experiment.test_throws=4") for lam in (0.01, 0.1)]

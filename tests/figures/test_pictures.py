@@ -1,9 +1,8 @@
 """Screenshots and thumbnails: the loading-screen check, the committed gallery, a browser shot when Chromium is
-installed (skipped otherwise: `apt-get install chromium`)."""
+installed (skipped otherwise, saying how to install it)."""
 
 from __future__ import annotations
 
-import shutil
 from pathlib import Path
 
 import numpy as np
@@ -36,7 +35,8 @@ def test_the_loading_screen_has_no_content_and_a_drawn_3d_view_has():
 def test_the_committed_replay_screenshots_are_not_loading_screens():
     from PIL import Image
 
-    layouts = {"replay-fig4.jpg": "imitation", "replay-fig11.jpg": "tracking", "replay-fig9.jpg": "striker"}
+    layouts = {"replay-fig4.jpg": "imitation", "replay-fig11.jpg": "tracking", "replay-fig9.jpg": "striker",
+               "replay-fig9-trial.jpg": "trial"}
     for path in sorted(IMG.glob("replay-*.jpg")):
         image = np.asarray(Image.open(path).convert("RGB"))
         assert shots.has_content(image, shots.LAYOUTS[layouts[path.name]]), path
@@ -58,7 +58,7 @@ def test_a_thumbnail_is_narrow_and_keeps_the_aspect(tmp_path):
 
 
 @pytest.mark.slow
-@pytest.mark.skipif(shutil.which("chromium") is None, reason="Chromium is not installed (apt-get install chromium)")
+@pytest.mark.skipif(shots.find_chromium() is None, reason=shots.INSTALL)
 def test_a_replay_screenshot_in_a_real_browser_shows_the_3d_view(play_run, tmp_path):
     """Slow (a minute or more on 2 shared cores): the web viewer runs on SwiftShader, on the CPU."""
     rrd = shots.recording(play_run.path, tmp_path / "play.rrd")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rskills.figures import FIGURES, fig1, policy, video
+from rskills.figures import fig1, policy, video
+from rskills.figures.registry import FIGURES
 from rskills.figures.scene import Camera, Scene, trial_frames
 from rskills.figures.trials import last_test_trial, pick_trial, recorded_indices, recorded_trial
 
@@ -87,4 +88,58 @@ def test_the_replay_has_trial_timelines_the_arm_and_the_camera(play_run, tmp_pat
             "/trajectories/trial/planned/hit/angle", "/metrics/epoch/test_success_rate",
             "/metrics/epoch/samples"} <= paths
     solids = next(c for c in chunks if c.entity_path.endswith("solids/capsule") and not c.is_static)
-    assert {"time", "trial", "throw_time"} <= set(solids.timeline_names)
+    assert {"time", "trial"} <= set(solids.timeline_names)
+    assert len([name for name in solids.timeline_names if name.startswith("trial ")]) == 1  # its trial's own
+
+
+def own_timelines(chunks, path: str) -> dict[str, int]:
+    """Rows of entity ``path`` on each trial's own timeline (``trial NNNNN``)."""
+    rows: dict[str, int] = {}
+    for chunk in chunks:
+        if chunk.entity_path == path and not chunk.is_static:
+            for name in chunk.timeline_names:
+                if name.startswith("trial "):
+                    rows[name] = rows.get(name, 0) + chunk.num_rows
+    return rows
+
+
+def test_each_recorded_trial_has_its_own_timeline_with_its_swing_and_hit(play_run, tmp_path):
+    from rerun.chunk import RrdReader
+
+    from rskills.figures.replay import replay
+    from rskills.figures.trials import recorded_indices
+    from rskills.logs.rerun_view import trial_timeline
+
+    chosen = recorded_indices(play_run)[-1]
+    chunks = list(RrdReader(replay(play_run.path, tmp_path / "r.rrd", camera_trials_n=0, trial=chosen)).stream())
+    recorded = {trial_timeline(i) for i in recorded_indices(play_run)}
+    for kind in ("planned", "executed"):  # each trial's timeline has its swing, planned and executed
+        (path,) = {c.entity_path for c in chunks if c.entity_path.startswith(f"/trajectories/trial/{kind}/")
+                   and c.entity_path.endswith("/angle") and "/hit/" not in c.entity_path}
+        assert set(own_timelines(chunks, path)) == recorded
+    hits = own_timelines(chunks, "/trajectories/trial/planned/hit/angle")
+    assert set(hits) == recorded and set(hits.values()) == {1}  # one hit marker in each trial's swing
+    assert trial_timeline(chosen) in own_timelines(chunks, "/camera/mujoco")  # the trial it opens on is filmed
+    with pytest.raises(ValueError, match="no trial"):
+        replay(play_run.path, tmp_path / "bad.rrd", camera_trials_n=0, trial=10**6)
+
+
+def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkeypatch):
+    """``logging.rerun=live`` through the Recorder's own view, its stream saved where a viewer would get it."""
+    from paths import run
+    from rerun.chunk import RrdReader
+
+    from rskills.figures.trials import recorded_indices
+    from rskills.logs import viewer
+    from rskills.logs.rerun_view import trial_timeline
+
+    streamed = tmp_path / "live.rrd"
+    monkeypatch.setattr(viewer, "spawn", lambda rec, address: rec.save(streamed))
+    reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=0", "experiment.test_throws=3",
+                 "logging.progress=false", "logging.rerun=live")
+    chunks = list(RrdReader(streamed).stream())
+    recorded = {trial_timeline(i) for i in recorded_indices(reader)}
+    assert recorded
+    assert set(own_timelines(chunks, "/world/trial/executed/solids/capsule")) == recorded
+    assert set(own_timelines(chunks, "/camera/mujoco")) == recorded  # each recorded trial's camera, live
+    assert set(own_timelines(chunks, "/trajectories/trial/planned/hit/angle")) == recorded

@@ -82,10 +82,10 @@ from hydra.utils import instantiate
 from omegaconf import OmegaConf
 from hydra_plugins.rskills_launchers.config import RayConf
 launcher = instantiate(OmegaConf.structured(RayConf), local={"num_cpus": int(sys.argv[1])})
-import ray
 t1 = time.perf_counter()
-assert launcher.start()
+assert launcher.start()  # imports Ray, after setting its switches
 t2 = time.perf_counter()
+import ray
 ready = ray.remote(num_cpus=1)(lambda: None)
 ray.get([ready.remote() for _ in range(int(sys.argv[1]))])
 t3 = time.perf_counter()
@@ -145,7 +145,8 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
         lines += ["", "# Ray's fixed cost per sweep", "",
                   "A fresh interpreter imports Ray, starts a local instance with the launcher's options, runs one "
                   "trivial task per worker and stops it (module `rskills.bench.sweep_bench`, `RAY_STARTUP`).", "",
-                  "| import [s] | start [s] | first tasks [s] | shutdown [s] | total [s] | load before |",
+                  "| import the launcher [s] | import Ray, start [s] | first tasks [s] | shutdown [s] | total [s] "
+                  "| load before |",
                   "|---:|---:|---:|---:|---:|---:|"]
         lines += [f"| {r['import_s']:.2f} | {r['start_s']:.2f} | {r['first_tasks_s']:.2f} | {r['shutdown_s']:.2f} | "
                   f"{r['total_s']:.2f} | {r['load_before']:.1f} |" for r in ray_startup]

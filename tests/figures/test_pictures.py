@@ -63,3 +63,10 @@ def test_a_replay_screenshot_in_a_real_browser_shows_the_3d_view(play_run, tmp_p
     """Slow (a minute or more on 2 shared cores): the web viewer runs on SwiftShader, on the CPU."""
     rrd = shots.recording(play_run.path, tmp_path / "play.rrd")
     assert shots.screenshot(rrd, tmp_path / "shot.png")
+
+
+def test_without_chromium_the_shots_say_how_to_install_it(monkeypatch, capsys):
+    monkeypatch.setattr(shots.shutil, "which", lambda name: None)
+    assert shots.main(["--check"]) == 2
+    assert "apt-get install -y chromium" in capsys.readouterr().err
+    assert shots.main(["run-that-is-never-read", "out.jpg"]) == 2  # checked before the (long) replay

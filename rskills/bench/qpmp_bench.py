@@ -443,7 +443,7 @@ def bench_working_set_solvers(goals: int = 10, repeats: int = 3) -> dict:
             continue
         p0, v0, pf, vf, tf = goal
         plan = qpmp.plan(tf)
-        lo, hi, _ = qpmp._bounds(limits, plan, p0, v0)
+        lo, hi = qpmp._bounds(limits, plan, p0, v0)
         rhs = np.stack([pf - p0 - tf * v0, vf - v0])
         cost = -plan.theta
         for dof, rows in enumerate(solution.rows):

@@ -57,12 +57,15 @@ class QPResult:
         Number of working sets solved.
     method : Method
         Which solver gave ``x``.
+    row_values : ndarray, shape (r,), optional
+        ``G x`` for every row, when the solver computed it (the lazy scheme's last check does).
     """
 
     x: np.ndarray
     rows: np.ndarray
     rounds: int
     method: Method
+    row_values: np.ndarray | None = None
 
 
 PIQP_EPS = 1e-10
@@ -126,6 +129,9 @@ class LimitedQP:
     candidate : ndarray of bool, shape (r,)
         Rows that may enter a working set. The others are known, by construction, to be fixed by the equality
         rows; the caller checks them against their bounds directly.
+    likely_active : ndarray of bool, shape (r,)
+        Rows likely to be active at the solution when they are violated: DAQP starts with them active when they
+        join a working set. A guess, not a constraint; all False makes every working set start cold.
     """
 
     hessian: np.ndarray
@@ -133,6 +139,7 @@ class LimitedQP:
     rows: np.ndarray
     groups: np.ndarray
     candidate: np.ndarray
+    likely_active: np.ndarray
 
     @cached_property
     def factor(self) -> np.ndarray:
@@ -187,10 +194,11 @@ def _kkt_certified(u, c, A, lam, low, high, tol: float) -> bool:
     """
     values = A @ u
     scale = 1.0 + np.abs(c).max() + np.abs(u).max()
-    stationarity = np.abs(u + c + A.T @ lam).max()
-    feasibility = max(np.max(values - high, initial=0.0), np.max(low - values, initial=0.0))
-    slack = np.where(lam > 0, high - values, values - low)  # slack of the bound λ's sign points at
-    complementarity = np.max(np.abs(lam) * np.abs(slack), initial=0.0)
+    stationarity = np.abs(u + c + lam @ A).max()
+    upper_slack, lower_slack = high - values, values - low
+    feasibility = -min(upper_slack.min(), lower_slack.min(), 0.0)
+    # the slack of the bound λ's sign points at
+    complementarity = np.abs(lam * np.where(lam > 0, upper_slack, lower_slack)).max()
     return bool(stationarity <= tol * scale and feasibility <= tol * scale and complementarity <= tol * scale**2)
 
 
@@ -207,7 +215,9 @@ class _WorkingSet:
 def _working_set(qp: LimitedQP, rows: np.ndarray, e: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> _WorkingSet:
     white_equality, equality_norms = qp.white_equality
     norms = qp.row_norms[rows]
-    A = np.concatenate([white_equality, qp.unit_rows[rows]])
+    A = np.empty((equality_norms.size + rows.size, qp.unit_rows.shape[1]))
+    A[: equality_norms.size] = white_equality
+    np.take(qp.unit_rows, rows, axis=0, out=A[equality_norms.size:])
     target = e / equality_norms
     sense = np.zeros(A.shape[0], dtype=np.int32)
     sense[: e.size] = 5  # DAQP: equality constraint
@@ -278,30 +288,35 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
     """
     C_white = solve_triangular(qp.factor, C, trans="T", lower=False)
     U = qp.factor @ X0
-    K, m, r = U.shape[1], qp.equality.shape[0], qp.rows.shape[0]
-    # Per problem, contiguous rows of length r: (K, r) layouts.
-    low, high = np.ascontiguousarray(LO.T), np.ascontiguousarray(HI.T)
+    K, m = U.shape[1], qp.equality.shape[0]
+    # Per problem, its rows' bounds widened by tol, in (K, r) layouts. A row that joins the working set (and every
+    # fixed row) gets ±inf, so that "violated" is two comparisons and a row never joins twice.
+    above = np.array(HI.T + tol, order="C")
+    below = np.array(LO.T - tol, order="C")
+    above[:, ~qp.candidate] = np.inf
+    below[:, ~qp.candidate] = -np.inf
+    in_set = np.zeros(above.shape, dtype=bool)
     values = np.array(values0.T, dtype=float, order="C")
-    excluded = np.repeat(~qp.candidate[None, :], K, axis=0)  # fixed rows, then the working sets' rows
-    bounded = (np.isfinite(low) | np.isfinite(high)) & qp.candidate
-    multipliers = np.zeros((K, m + r))  # equality rows first, then G's rows
+    multipliers = np.zeros((K, m + qp.rows.shape[0]))  # equality rows first, then G's rows
     outcome: list = [None] * K
     methods = [Method.LAZY] * K
-    rounds = 0
-    while True:
-        pending = [k for k in range(K) if outcome[k] is None]
-        violation = np.maximum(values[pending] - high[pending], low[pending] - values[pending]) - tol
-        violation[excluded[pending]] = 0.0
-        for k, violated in zip(pending, violation):
-            new = np.flatnonzero(violated > 0) if rounds < max_rounds else np.flatnonzero(bounded[k] & ~excluded[k])
+    rounds, pending = 0, list(range(K))
+    while pending:
+        unfinished = []
+        for k in pending:
+            if rounds < max_rounds:
+                new = np.flatnonzero((values[k] > above[k]) | (values[k] < below[k]))
+            else:
+                new = np.flatnonzero(np.isfinite(above[k]) | np.isfinite(below[k]))
             if new.size == 0:
-                rows = np.flatnonzero(excluded[k] & qp.candidate)
-                outcome[k] = QPResult(solve_triangular(qp.factor, U[:, k]), rows, rounds, methods[k])
+                outcome[k] = rounds  # solved: its result is assembled below
                 continue
-            for offset in range(-neighbourhood, neighbourhood + 1):
-                near = np.clip(new + offset, 0, r - 1)
-                excluded[k, near[(qp.groups[near] == qp.groups[new]) & qp.candidate[near]]] = True
-            rows = np.flatnonzero(excluded[k] & qp.candidate)
+            if neighbourhood:
+                new = _with_neighbours(qp, new, neighbourhood, np.isfinite(above[k]) | np.isfinite(below[k]))
+            _guess_active(multipliers[k, m:], new, values[k, new] - above[k, new], qp.likely_active)
+            in_set[k, new] = True
+            above[k, new], below[k, new] = np.inf, -np.inf
+            rows = np.flatnonzero(in_set[k])
             slots = np.concatenate([np.arange(m), m + rows])
             try:
                 U[:, k], lam, method = _solve_working_set(qp, C_white[:, k], C[:, k], B[:, k], LO[:, k], HI[:, k],
@@ -312,8 +327,34 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
             multipliers[k, slots] = lam
             if method is Method.LAZY_PIQP:
                 methods[k] = method
-        pending = [k for k in range(K) if outcome[k] is None]
-        if not pending:
-            return outcome
-        values[pending] = U[:, pending].T @ qp.white_rows_t
+            unfinished.append(k)
+        pending = unfinished
+        if pending:
+            values[pending] = U[:, pending].T @ qp.white_rows_t
         rounds += 1
+    X = solve_triangular(qp.factor, U, lower=False)
+    return [result if isinstance(result, InfeasibleQP)
+            else QPResult(X[:, k], np.flatnonzero(in_set[k]), result, methods[k], values[k])
+            for k, result in enumerate(outcome)]
+
+
+def _guess_active(multipliers: np.ndarray, new: np.ndarray, over: np.ndarray, likely_active: np.ndarray) -> None:
+    """DAQP's dual start for a round's new rows: those that ``likely_active`` (r,) marks start active.
+
+    ``multipliers`` (r,) are the rows' multipliers, written in place: ±1, the sign of the bound a guessed row breaks
+    (DAQP reads only the signs). New rows have never been in a working set, so they carry none yet. ``over``
+    (len(new),) is how far each new row lies above its upper bound (negative for one below its lower bound). A
+    guess only shortens DAQP's search; its answer is KKT-checked either way.
+    """
+    guessed = likely_active[new]
+    multipliers[new[guessed]] = np.where(over[guessed] > 0, 1.0, -1.0)
+
+
+def _with_neighbours(qp: LimitedQP, new: np.ndarray, neighbourhood: int, open_rows: np.ndarray) -> np.ndarray:
+    """``new`` and the rows up to ``neighbourhood`` samples either side of each in its group that are
+    ``open_rows`` (bounded candidates not yet in the working set), as sorted indices."""
+    near = new[:, None] + np.arange(-neighbourhood, neighbourhood + 1)
+    inside = (near >= 0) & (near < open_rows.size)
+    near = np.clip(near, 0, open_rows.size - 1)
+    keep = inside & (qp.groups[near] == qp.groups[new][:, None]) & open_rows[near]
+    return np.unique(near[keep])

@@ -259,16 +259,19 @@ class QPMP:
         methods = [Method.CLOSED_FORM] * D
         if limits is not None and limits.named():
             sets = ("start", "end") + (("via-points",) if via else ()) + tuple(limits.named())
-            lo, hi, offset = self._bounds(limits, plan, p0, v0)
-            self._check_fixed_rows(plan, rhs, lo, hi, offset, sets)
+            lo, hi = self._bounds(limits, plan, p0, v0)
+            self._check_fixed_rows(plan, rhs, lo, hi, p0, v0, sets)
             values = plan.row_values(motion)
             candidate = plan.limited_qp.candidate[:, None]
             outside = np.any(candidate & ((values > hi + self.tol) | (values < lo - self.tol)), axis=0)
             if outside.any():
+                T = plan.t.size
                 for dof, result in self._solve_limited(plan, rhs, weights, values, lo, hi, outside, sets):
                     weights[:, dof] = result.x
                     rows[dof], rounds[dof], methods[dof] = result.rows, result.rounds, result.method
-                motion = plan.motion_rows @ weights
+                    # The limit rows begin with the motion's (qpmp_plan.py): the last check's values are the motion.
+                    motion[:, :, dof] = (plan.motion_rows @ result.x if result.row_values is None
+                                         else result.row_values[: 3 * T].reshape(3, T))
         q = p0 + plan.t[:, None] * v0 + motion[0]
         # Finite by construction from validated inputs: skip re-validating 4 × T × D samples on this hot path.
         trajectory = Trajectory.unchecked(plan.t, q, v0 + motion[1], motion[2])
@@ -276,29 +279,39 @@ class QPMP:
 
     # --- limits (eq. 25–26) -------------------------------------------------------------------------------
 
-    def _bounds(self, limits: Limits, plan: Plan, p0, v0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Bounds on ``plan.limit_rows @ w`` and the free motion's part of each row, shape (4T-1, D) each.
+    def _bounds(self, limits: Limits, plan: Plan, p0, v0) -> tuple[np.ndarray, np.ndarray]:
+        """Bounds on ``plan.limit_rows @ w``, shape (4T-1, D) each: the limits minus each row's free part.
 
-        A row's quantity is its ``limit_rows @ w`` plus ``offset`` (``p0 + t v0`` for positions, ``v0`` for
-        velocities, 0 otherwise); the bounds are the limits minus the offset, ±inf where unbounded.
+        A row's quantity is its ``limit_rows @ w`` plus the free motion's part, ``p0 + t v0`` for positions, ``v0``
+        for velocities and 0 otherwise (``_free_part``); the bounds are the limits minus it, ±inf where unbounded.
         """
         T = plan.t.size
-        offsets = {"position": p0 + plan.t[:, None] * v0, "velocity": v0, "acceleration": 0.0, "jerk": 0.0}
-        lows, highs, offset_rows = [], [], []
-        for name, rows in zip(QUANTITIES, (T, T, T, T - 1)):
+        per_quantity = []
+        for name in QUANTITIES:
             low, high = getattr(limits, name) or (None, None)
             low = np.full(self.dofs, -np.inf) if low is None else _bounds_array(name, low, self.dofs)
             high = np.full(self.dofs, np.inf) if high is None else _bounds_array(name, high, self.dofs)
             if np.any(low > high):
                 raise ValueError(f"{name} limits have lower > upper: {low} > {high}")
-            offset = np.broadcast_to(offsets[name], (T, self.dofs))[:rows]
-            lows.append(low - offset)
-            highs.append(high - offset)
-            offset_rows.append(offset)
-        return np.concatenate(lows), np.concatenate(highs), np.concatenate(offset_rows)
+            per_quantity.append((low, high))
+        repeats = [T, T, T, T - 1]
+        lo = np.repeat(np.array([low for low, _ in per_quantity]), repeats, axis=0)
+        hi = np.repeat(np.array([high for _, high in per_quantity]), repeats, axis=0)
+        free = np.concatenate([p0 + plan.t[:, None] * v0, np.broadcast_to(v0, (T, self.dofs))])
+        lo[: 2 * T] -= free
+        hi[: 2 * T] -= free
+        return lo, hi
 
-    def _check_fixed_rows(self, plan: Plan, rhs: np.ndarray, lo: np.ndarray, hi: np.ndarray, offset: np.ndarray,
-                          sets: tuple[str, ...]) -> None:
+    @staticmethod
+    def _free_part(plan: Plan, p0: np.ndarray, v0: np.ndarray, row: int, dof: int) -> float:
+        """The free motion's part of limit row ``row`` for ``dof``: ``p0 + t v0``, ``v0`` or 0 (see ``_bounds``)."""
+        quantity, sample = plan.sample_of_row(row)
+        if quantity == "position":
+            return float(p0[dof] + plan.t[sample] * v0[dof])
+        return float(v0[dof]) if quantity == "velocity" else 0.0
+
+    def _check_fixed_rows(self, plan: Plan, rhs: np.ndarray, lo: np.ndarray, hi: np.ndarray, p0: np.ndarray,
+                          v0: np.ndarray, sets: tuple[str, ...]) -> None:
         """Raise QPMPInfeasibleError, naming the DOF, quantity and sample, if a row the goal fixes breaks a limit."""
         fixed = plan.fixed
         values = fixed.coefficients @ rhs  # (F, D)
@@ -307,8 +320,8 @@ class QPMP:
             row, dof = np.argwhere(broken)[0]
             index = int(fixed.index[row])
             quantity, sample = plan.sample_of_row(index)
-            value = values[row, dof] + offset[index, dof]
-            low, high = lo[index, dof] + offset[index, dof], hi[index, dof] + offset[index, dof]
+            free = self._free_part(plan, p0, v0, index, int(dof))
+            value, low, high = values[row, dof] + free, lo[index, dof] + free, hi[index, dof] + free
             raise QPMPInfeasibleError(int(dof), sets, f"the {quantity} at sample {sample} (t = {plan.t[sample]:.4g} s) "
                                       f"is fixed by the {fixed.source[row]} to {value:.6g}, outside the limits "
                                       f"[{low:.6g}, {high:.6g}]")

@@ -120,7 +120,23 @@ class Plan:
         """The limited QP's shared part, with the fixed rows kept out of its working sets."""
         candidate = np.ones(self.limit_groups.size, dtype=bool)
         candidate[self.fixed.index] = False
-        return LimitedQP(self.hessian, self.equality, self.limit_rows, self.limit_groups, candidate)
+        return LimitedQP(self.hessian, self.equality, self.limit_rows, self.limit_groups, candidate,
+                         self.likely_active_rows & candidate)
+
+    @cached_property
+    def likely_active_rows(self) -> np.ndarray:
+        """The acceleration rows at the samples nearest the Gaussians' centres, as a mask of shape (4T-1,).
+
+        Where the acceleration saturates, the sum of Gaussians touches its bound once per Gaussian, near its centre
+        (on the bench's hard case, 89 % of the acceleration samples at their bound are the samples nearest a
+        centre). The lazy scheme starts DAQP with these rows active when they are violated, which halves DAQP's
+        iterations there; it is a guess that the solver corrects, not a constraint.
+        """
+        T = self.t.size
+        nearest = np.clip(np.rint(self.basis.centres / (self.t[1] - self.t[0])).astype(int), 0, T - 1)
+        mask = np.zeros(self.limit_groups.size, dtype=bool)
+        mask[2 * T + nearest] = True
+        return mask
 
     def row_values(self, motion: np.ndarray) -> np.ndarray:
         """``limit_rows @ w`` from the motion ``motion_rows @ w`` (3, T, D), without the product with the rows."""

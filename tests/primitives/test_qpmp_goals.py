@@ -200,3 +200,35 @@ def test_an_infeasibility_daqp_reports_is_confirmed_by_piqp_before_it_is_believe
     solution = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
     assert solution.methods == (Method.LAZY_PIQP,)
     _assert_within(solution, HARD_GOAL, HARD_LIMITS)
+
+
+def test_the_likely_active_rows_are_the_acceleration_samples_nearest_the_gaussians_centres(qpmp):
+    plan = qpmp.plan(HARD_GOAL[4])
+    T, dt = plan.t.size, plan.t[1] - plan.t[0]
+    rows = np.flatnonzero(plan.likely_active_rows)
+    assert np.all(plan.limit_groups[rows] == 2)
+    samples = rows - 2 * T
+    assert np.all(np.abs(plan.t[samples][:, None] - plan.basis.centres[None, :]).min(axis=1) <= dt / 2 + 1e-12)
+    assert samples.size == np.unique(np.rint(plan.basis.centres / dt)).size
+    assert not np.any(plan.limited_qp.likely_active & ~plan.limited_qp.candidate)  # fixed rows are never guessed
+
+
+def test_guessing_the_active_rows_changes_daqp_s_path_not_its_answer(monkeypatch):
+    iterations = []
+    solve = lazy_qp.daqp.solve
+
+    def counted(*args, **kwargs):
+        answer = solve(*args, **kwargs)
+        iterations.append(answer[3]["iterations"])
+        return answer
+
+    monkeypatch.setattr(lazy_qp.daqp, "solve", counted)
+    guessed = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    with_guess, iterations[:] = sum(iterations), []
+    cold = QPMP(DEMO)
+    plan = cold.plan(HARD_GOAL[4])
+    monkeypatch.setattr(plan, "likely_active_rows", np.zeros_like(plan.likely_active_rows))
+    unguessed = cold.generate(*HARD_GOAL, limits=HARD_LIMITS)
+    assert sum(iterations) > with_guess
+    np.testing.assert_allclose(guessed.trajectory.q, unguessed.trajectory.q, atol=1e-9)
+    np.testing.assert_allclose(guessed.trajectory.qdd, unguessed.trajectory.qdd, atol=1e-6)

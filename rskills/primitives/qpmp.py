@@ -155,6 +155,7 @@ class QPMP:
     tol: float = 1e-7
     max_plans: int = 32
     _plans: OrderedDict = field(default_factory=OrderedDict, init=False, repr=False)
+    _limit_tables: dict = field(default_factory=dict, init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.demo, Trajectory):
@@ -262,16 +263,13 @@ class QPMP:
             lo, hi = self._bounds(limits, plan, p0, v0)
             self._check_fixed_rows(plan, rhs, lo, hi, p0, v0, sets)
             values = plan.row_values(motion)
-            candidate = plan.limited_qp.candidate[:, None]
-            outside = np.any(candidate & ((values > hi + self.tol) | (values < lo - self.tol)), axis=0)
-            if outside.any():
-                T = plan.t.size
-                for dof, result in self._solve_limited(plan, rhs, weights, values, lo, hi, outside, sets):
-                    weights[:, dof] = result.x
-                    rows[dof], rounds[dof], methods[dof] = result.rows, result.rounds, result.method
-                    # The limit rows begin with the motion's (qpmp_plan.py): the last check's values are the motion.
-                    motion[:, :, dof] = (plan.motion_rows @ result.x if result.row_values is None
-                                         else result.row_values[: 3 * T].reshape(3, T))
+            T = plan.t.size
+            for dof, result in self._solve_limited(plan, rhs, weights, values, lo, hi, sets):
+                weights[:, dof] = result.x
+                rows[dof], rounds[dof], methods[dof] = result.rows, result.rounds, result.method
+                # The limit rows begin with the motion's (qpmp_plan.py): the last check's values are the motion.
+                motion[:, :, dof] = (plan.motion_rows @ result.x if result.row_values is None
+                                     else result.row_values[: 3 * T].reshape(3, T))
         q = p0 + plan.t[:, None] * v0 + motion[0]
         # Finite by construction from validated inputs: skip re-validating 4 × T × D samples on this hot path.
         trajectory = Trajectory.unchecked(plan.t, q, v0 + motion[1], motion[2])
@@ -286,21 +284,36 @@ class QPMP:
         for velocities and 0 otherwise (``_free_part``); the bounds are the limits minus it, ±inf where unbounded.
         """
         T = plan.t.size
+        table_lo, table_hi = self._limit_table(limits, T)
+        position_free = p0 + plan.t[:, None] * v0
+        lo, hi = table_lo.copy(), table_hi.copy()
+        for bounds in (lo, hi):
+            bounds[:T] -= position_free
+            bounds[T: 2 * T] -= v0
+        return lo, hi
+
+    def _limit_table(self, limits: Limits, T: int) -> tuple[np.ndarray, np.ndarray]:
+        """The limits row by row, (4T-1, D) each, validated once per value of ``limits`` and sample count."""
         per_quantity = []
         for name in QUANTITIES:
             low, high = getattr(limits, name) or (None, None)
-            low = np.full(self.dofs, -np.inf) if low is None else _bounds_array(name, low, self.dofs)
-            high = np.full(self.dofs, np.inf) if high is None else _bounds_array(name, high, self.dofs)
-            if np.any(low > high):
-                raise ValueError(f"{name} limits have lower > upper: {low} > {high}")
-            per_quantity.append((low, high))
-        repeats = [T, T, T, T - 1]
-        lo = np.repeat(np.array([low for low, _ in per_quantity]), repeats, axis=0)
-        hi = np.repeat(np.array([high for _, high in per_quantity]), repeats, axis=0)
-        free = np.concatenate([p0 + plan.t[:, None] * v0, np.broadcast_to(v0, (T, self.dofs))])
-        lo[: 2 * T] -= free
-        hi[: 2 * T] -= free
-        return lo, hi
+            per_quantity.append((name, low, high))
+        key = (T,) + tuple((name, _value_key(low), _value_key(high)) for name, low, high in per_quantity)
+        if key not in self._limit_tables:
+            lows, highs = [], []
+            for name, low, high in per_quantity:
+                low = np.full(self.dofs, -np.inf) if low is None else _bounds_array(name, low, self.dofs)
+                high = np.full(self.dofs, np.inf) if high is None else _bounds_array(name, high, self.dofs)
+                if np.any(low > high):
+                    raise ValueError(f"{name} limits have lower > upper: {low} > {high}")
+                lows.append(low)
+                highs.append(high)
+            if len(self._limit_tables) >= self.max_plans:
+                self._limit_tables.clear()
+            repeats = [T, T, T, T - 1]
+            self._limit_tables[key] = (np.repeat(np.array(lows), repeats, axis=0),
+                                       np.repeat(np.array(highs), repeats, axis=0))
+        return self._limit_tables[key]
 
     @staticmethod
     def _free_part(plan: Plan, p0: np.ndarray, v0: np.ndarray, row: int, dof: int) -> float:
@@ -327,18 +340,20 @@ class QPMP:
                                       f"[{low:.6g}, {high:.6g}]")
 
     def _solve_limited(self, plan: Plan, rhs: np.ndarray, weights: np.ndarray, values: np.ndarray, lo: np.ndarray,
-                       hi: np.ndarray, outside: np.ndarray, sets: tuple[str, ...]) -> list[tuple[int, QPResult]]:
-        """Solve the DOFs ``outside`` their limits (lazy scheme, or every row to PIQP); ``(dof, result)`` pairs."""
-        dofs = np.flatnonzero(outside)
+                       hi: np.ndarray, sets: tuple[str, ...]) -> list[tuple[int, QPResult]]:
+        """``(dof, result)`` for the DOFs whose equality-only solution ``weights`` (N, D), with row values
+        ``values`` (4T-1, D), breaks a limit: solved by the lazy scheme, or with every row by PIQP."""
         qp = plan.limited_qp
-        costs = -plan.theta[:, dofs]
-        if self.lazy:
-            outcome = solve_lazy(qp, costs, rhs[:, dofs], lo[:, dofs], hi[:, dofs], weights[:, dofs],
-                                 values[:, dofs], neighbourhood=self.neighbourhood, tol=self.tol)
+        if self.lazy:  # the lazy scheme's first check finds the DOFs that break a limit
+            dofs = np.arange(self.dofs)
+            outcome = solve_lazy(qp, -plan.theta, rhs, lo, hi, weights, values, neighbourhood=self.neighbourhood,
+                                 tol=self.tol)
         else:
+            candidate = qp.candidate[:, None]
+            dofs = np.flatnonzero(np.any(candidate & ((values > hi + self.tol) | (values < lo - self.tol)), axis=0))
             rows = qp.candidate
-            outcome = solve_full(qp.hessian, costs, qp.equality, rhs[:, dofs], qp.rows[rows], lo[rows][:, dofs],
-                                 hi[rows][:, dofs])
+            outcome = solve_full(qp.hessian, -plan.theta[:, dofs], qp.equality, rhs[:, dofs], qp.rows[rows],
+                                 lo[rows][:, dofs], hi[rows][:, dofs])
             outcome = [result if isinstance(result, InfeasibleQP)
                        else QPResult(result.x, np.flatnonzero(rows)[result.rows], result.rounds, result.method)
                        for result in outcome]
@@ -346,8 +361,17 @@ class QPMP:
         for dof, result in zip(dofs, outcome):
             if isinstance(result, InfeasibleQP):
                 raise QPMPInfeasibleError(int(dof), sets, str(result))
-            results.append((int(dof), result))
+            if result.rounds > 0:  # else the closed form met every limit
+                results.append((int(dof), result))
         return results
+
+
+def _value_key(value) -> tuple | None:
+    """A hashable key equal for equal values (shape and float64 bytes), for the limit tables' cache."""
+    if value is None:
+        return None
+    array = np.asarray(value, dtype=float)
+    return array.shape, array.tobytes()
 
 
 def _bounds_array(name: str, value, dofs: int) -> np.ndarray:

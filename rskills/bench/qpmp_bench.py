@@ -333,13 +333,14 @@ def hard_goals(count: int, seed: int = HARD_SEED) -> list[tuple]:
     return goals
 
 
-def _timed(qpmp: QPMP, goal: tuple, limits: Limits) -> tuple[float, QPMPSolution | None]:
-    start = time.perf_counter()
+def _timed(qpmp: QPMP, goal: tuple, limits: Limits) -> tuple[float, QPMPSolution | None, float]:
+    """Wall seconds, the solution (None if infeasible) and the process's CPU seconds of one limited call."""
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         solution = qpmp.generate(*goal, limits=limits)
     except QPMPInfeasibleError:
         solution = None
-    return time.perf_counter() - start, solution
+    return time.perf_counter() - start, solution, time.process_time() - cpu
 
 
 def _binding(solution: QPMPSolution) -> list[bool]:
@@ -373,13 +374,16 @@ def bench_limits_hard(goals: int = 50, full_goals: int | None = None) -> dict:
     for goal in problems[:full_goals]:
         full_qpmp.generate(*goal)
         full_runs.append(_timed(full_qpmp, goal, limits))
-    ours, full = summarise([t for t, _ in lazy_runs]), summarise([t for t, _ in full_runs])
+    ours, full = summarise([t for t, _, _ in lazy_runs]), summarise([t for t, _, _ in full_runs])
+    # CPU time of the same calls: on a shared machine, wall time also counts the time other processes held the CPU.
+    ours["cpu_seconds_median"] = statistics.median(cpu for _, _, cpu in lazy_runs)
+    ours["cpu_seconds_p90"] = float(np.percentile([cpu for _, _, cpu in lazy_runs], 90))
     pairs = list(zip(lazy_runs, full_runs))
-    same_outcome = sum((a is None) == (b is None) for (_, a), (_, b) in pairs)
-    solved = [(a, b) for (_, a), (_, b) in pairs if a is not None and b is not None]
+    same_outcome = sum((a is None) == (b is None) for (_, a, _), (_, b, _) in pairs)
+    solved = [(a, b) for (_, a, _), (_, b, _) in pairs if a is not None and b is not None]
     difference = max((float(np.abs(a.trajectory.q - b.trajectory.q).max()) for a, b in solved), default=float("nan"))
     binds = np.array([_binding(b) for _, b in solved]) if solved else np.zeros((0, 4), dtype=bool)
-    methods = [m.value for _, a in lazy_runs if a is not None for m in a.methods]
+    methods = [m.value for _, a, _ in lazy_runs if a is not None for m in a.methods]
     full_median_per_goal = full["seconds_median"]
     speedup_target, seconds_target, agreement_target = 10.0, 5e-3, 1e-6
     baseline = {"label": "QPMP(demo, lazy=False): every row to PIQP", **full,
@@ -390,7 +394,7 @@ def bench_limits_hard(goals: int = 50, full_goals: int | None = None) -> dict:
         "problem": {"goals": goals, "seed": HARD_SEED, "limits": dict(HARD_LIMITS),
                     "durations_seconds": HARD_DURATIONS.tolist(), "n_basis": N_BASIS,
                     "goal": "p0 = demo start + U(-0.3, 0.3), v0 = 0, pf = demo end + U(-1.5, 0.5), vf = U(-8, 8)",
-                    "infeasible_goals_lazy": sum(a is None for _, a in lazy_runs),
+                    "infeasible_goals_lazy": sum(a is None for _, a, _ in lazy_runs),
                     "same_outcome_as_full": f"{same_outcome} of {len(pairs)}",
                     "goals_where_each_limit_binds": dict(zip(HARD_LIMITS, binds.sum(axis=0).tolist())),
                     "lazy_methods": {m: methods.count(m) for m in sorted(set(methods))},

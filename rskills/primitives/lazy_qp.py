@@ -132,6 +132,11 @@ class LimitedQP:
     likely_active : ndarray of bool, shape (r,)
         Rows likely to be active at the solution when they are violated: DAQP starts with them active when they
         join a working set. A guess, not a constraint; all False makes every working set start cold.
+    differenced : int
+        The last ``differenced`` rows are the backward differences of the ``differenced + 1`` rows before them,
+        divided by ``steps`` (eq. 26's jerk rows): their values are computed from those rows' values.
+    steps : ndarray, shape (differenced,), optional
+        The divisors of the differenced rows (positive).
     """
 
     hessian: np.ndarray
@@ -140,6 +145,8 @@ class LimitedQP:
     groups: np.ndarray
     candidate: np.ndarray
     likely_active: np.ndarray
+    differenced: int = 0
+    steps: np.ndarray | None = None
 
     @cached_property
     def factor(self) -> np.ndarray:
@@ -162,9 +169,19 @@ class LimitedQP:
         return self.whiten_rows(self.rows)
 
     @cached_property
-    def white_rows_t(self) -> np.ndarray:
-        """``(G R⁻¹)ᵀ``, C-contiguous, shape (n, r): for the rows' values of a batch, ``Uᵀ @ white_rows_t``."""
-        return np.ascontiguousarray(self.white_rows.T)
+    def _white_base_t(self) -> np.ndarray:
+        """``(G R⁻¹)ᵀ`` without the differenced rows, C-contiguous, shape (n, r - differenced)."""
+        return np.ascontiguousarray(self.white_rows[: self.rows.shape[0] - self.differenced].T)
+
+    def white_values(self, U: np.ndarray) -> np.ndarray:
+        """``G R⁻¹ U``: every row's value at the whitened points ``U`` (n, K), shape (K, r)."""
+        d = self.differenced
+        values = np.empty((U.shape[1], self.rows.shape[0]))
+        base = values[:, : values.shape[1] - d]
+        np.matmul(U.T, self._white_base_t, out=base)
+        if d:
+            np.divide(np.diff(base[:, -(d + 1):], axis=1), self.steps, out=values[:, values.shape[1] - d:])
+        return values
 
     @cached_property
     def row_norms(self) -> np.ndarray:
@@ -330,7 +347,7 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
             unfinished.append(k)
         pending = unfinished
         if pending:
-            values[pending] = U[:, pending].T @ qp.white_rows_t
+            values[pending] = qp.white_values(U[:, pending])
         rounds += 1
     X = solve_triangular(qp.factor, U, lower=False)
     return [result if isinstance(result, InfeasibleQP)

@@ -121,7 +121,7 @@ class Plan:
         candidate = np.ones(self.limit_groups.size, dtype=bool)
         candidate[self.fixed.index] = False
         return LimitedQP(self.hessian, self.equality, self.limit_rows, self.limit_groups, candidate,
-                         self.likely_active_rows & candidate)
+                         self.likely_active_rows & candidate, differenced=self.t.size - 1, steps=np.diff(self.t))
 
     @cached_property
     def likely_active_rows(self) -> np.ndarray:

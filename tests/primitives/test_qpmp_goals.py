@@ -232,3 +232,10 @@ def test_guessing_the_active_rows_changes_daqp_s_path_not_its_answer(monkeypatch
     assert sum(iterations) > with_guess
     np.testing.assert_allclose(guessed.trajectory.q, unguessed.trajectory.q, atol=1e-9)
     np.testing.assert_allclose(guessed.trajectory.qdd, unguessed.trajectory.qdd, atol=1e-6)
+
+
+def test_the_rows_values_from_the_differenced_jerk_rows_equal_the_rows_products(qpmp):
+    qp = qpmp.plan(HARD_GOAL[4]).limited_qp
+    U = np.random.default_rng(3).normal(size=(qp.rows.shape[1], 4))
+    direct = (qp.white_rows @ U).T
+    np.testing.assert_allclose(qp.white_values(U), direct, rtol=1e-11, atol=1e-11 * np.abs(direct).max())

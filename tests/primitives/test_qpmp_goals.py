@@ -239,3 +239,11 @@ def test_the_rows_values_from_the_differenced_jerk_rows_equal_the_rows_products(
     U = np.random.default_rng(3).normal(size=(qp.rows.shape[1], 4))
     direct = (qp.white_rows @ U).T
     np.testing.assert_allclose(qp.white_values(U), direct, rtol=1e-11, atol=1e-11 * np.abs(direct).max())
+
+
+def test_a_neighbourhood_adds_rows_beside_the_violated_ones_and_gives_the_same_answer():
+    plain = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    wide = QPMP(DEMO, neighbourhood=2).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    np.testing.assert_allclose(wide.trajectory.q, plain.trajectory.q, atol=1e-8)
+    assert wide.rows[0].size > plain.rows[0].size
+    assert np.all(np.diff(wide.rows[0]) > 0)  # sorted, each row once

@@ -69,7 +69,7 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     assert len(executed) == sum(int(r.outcome["executed"]) for r in trials)
     rows = sum(chunk.num_rows for chunk in RrdReader(tmp_path / "a" / "log.rrd").stream()  # one row: all 6 joints
                if chunk.entity_path == "/trajectories/trial/executed/sim/angle" and not chunk.is_static)
-    assert rows == sum(len(r.t) for r in executed)
+    assert rows == sum(len(r.t) + 1 for r in executed)  # and the NaN that ends each swing (rerun_view.GAP)
     second = run(tmp_path / "b", *SHORT)
 
     def outcomes(reader):

@@ -32,7 +32,7 @@ SAVE ?=
 # Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
 RERUN_ADDR ?= 127.0.0.1:9876
 
-.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) fig1 policy sweep play replay replay-shots thumbnails \
+.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) fig1 policy sweep validate play replay replay-shots thumbnails \
 	bench bench-sweep clean-results venv lint
 
 venv: $(DEV)
@@ -94,13 +94,29 @@ figures: $(FIGURES) $(STUDIES) fig1 policy
 # outcome, the sweep's summary.csv lists them (finished, interrupted, missing).
 SWEEP_STAMPS := $(SWEEPS:%=$(RUNS)/%/sweep/done)
 
+# Fig. 9 sweeps both state sources: the launch state (the thesis) and the EKF's estimate at the decision time.
+SOURCES ?= launch,ekf
+SWEEP_ARGS_fig9 := experiment.state_source=$(SOURCES)
+
 $(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV) $(if $(filter ray,$(LAUNCHER)),$(RAY))
-	$(PY) -m experiments.run -m experiment=$* learner.lam=$(LAMBDAS) seed=$(SEEDS) \
+	$(PY) -m experiments.run -m experiment=$* learner.lam=$(LAMBDAS) seed=$(SEEDS) $(SWEEP_ARGS_$*) \
 		hydra/launcher=$(LAUNCHER) logging.progress=false; status=$$?; \
 		$(PY) -m rskills.figures.sweep_summary $(RUNS)/$*/sweep; exit $$status
 	touch $@
 
 sweep: $(RUNS)/fig9/sweep/done
+
+# Fig. 9's loop judged on the 100-throw validation set (never the test or final set): the runs every choice of method
+# and parameter is made on (README, "The protocol"). VALIDATE=<name> names the sweep (results/runs/validation/<name>),
+# ARGS adds overrides, e.g. `make validate VALIDATE=all ARGS="experiment.learn_from=all" LAMBDAS=1.0 SOURCES=ekf`.
+VALIDATE ?= default
+ARGS ?=
+validate: | $(DEV)
+	$(PY) -m experiments.run -m experiment=fig9 experiment.evaluation=validation experiment.test_throws=100 \
+		experiment.state_source=$(SOURCES) learner.lam=$(LAMBDAS) seed=$(SEEDS) experiment.record_trials=0 \
+		experiment.record_last_epoch=false $(ARGS) hydra/launcher=$(LAUNCHER) logging.progress=false \
+		hydra.sweep.dir=$(RUNS)/validation/$(VALIDATE); status=$$?; \
+		$(PY) -m rskills.figures.sweep_summary $(RUNS)/validation/$(VALIDATE); exit $$status
 
 $(SWEEPS:%=$(FIGDIR)/%.png): $(FIGDIR)/%.png: $(RUNS)/%/sweep/done rskills/figures/%.py | $(DEV)
 	$(PY) -m rskills.figures $*
@@ -136,7 +152,7 @@ replay: | $(DEV)
 # Screenshots of three replays in Rerun's web viewer, in headless Chromium (Debian package `chromium`), into
 # docs/img/; and the README's gallery thumbnails from the figures `make figures` wrote.
 IMG := docs/img
-FIG9_JOB := $(RUNS)/fig9/sweep/learner.lam=1.0,seed=0
+FIG9_JOB := $(RUNS)/fig9/sweep/experiment.state_source=launch,learner.lam=1.0,seed=0
 replay-shots: $(RUNS)/fig4/default/done $(RUNS)/fig11/default/done $(RUNS)/fig9/sweep/done | $(DEV)
 	$(PY) -m rskills.figures shots $(RUNS)/fig4/default $(IMG)/replay-fig4.jpg --layout imitation
 	$(PY) -m rskills.figures shots $(RUNS)/fig11/default $(IMG)/replay-fig11.jpg --layout tracking

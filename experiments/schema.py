@@ -49,6 +49,10 @@ Kernel = choices("Kernel", ("thesis", "launch"))
 """``experiment.kernel`` of the striker (``rskills.skill.policy.KERNELS``)."""
 DemoSelection = choices("DemoSelection", ("spread", "random"))
 """``experiment.demo_selection`` of the striker (``rskills.skill.demonstrations.SELECTIONS``)."""
+Evaluation = choices("Evaluation", ("test", "validation"))
+"""``experiment.evaluation`` of the striker: the set played after every epoch (``rskills.skill.loop.EVALUATIONS``)."""
+LearnFrom = choices("LearnFrom", ("successes", "all"))
+"""``experiment.learn_from`` of the striker (``rskills.skill.loop.LEARN_FROM``)."""
 Backend = choices("Backend", ("fast", "composer"))
 """``experiment.backend`` of the striker: its trials on the raw-MuJoCo path or through dm_env (same records)."""
 LearnerName = choices("LearnerName", ("crkr",))
@@ -354,7 +358,11 @@ class StrikerExperiment:
     ``demonstrations`` successful scripted strikes start CrKR (``demo_selection`` "spread": the first throws of a
     farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.skill.strike.spread_order`; "random": the
     throws as drawn); each epoch has ``train_throws`` exploration
-    throws (only successful ones are added) and then the fixed test set of ``test_throws`` throws (mean policy).
+    throws (``learn_from``: only successful ones are added, or every executed one with its cost, a failure's at
+    least ``failure_cost``) and then the first ``test_throws`` of the fixed ``evaluation`` set (mean policy): the
+    thesis's test set, or the validation set on which methods and parameters are chosen. After the last epoch the
+    final policy plays the first ``final_throws`` of the final set once; a validation run never does
+    (:data:`rskills.sim.thrower.THROW_SETS`).
     ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
     kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
     from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
@@ -367,7 +375,11 @@ class StrikerExperiment:
     description: str = ""
     epochs: int = ranged(25, ge=0, why="epoch 0 tests the demonstrations' policy")
     train_throws: int = ranged(50, ge=0)
-    test_throws: int = ranged(50, ge=1, why="every epoch, 0 included, plays the test set")
+    test_throws: int = ranged(50, ge=1, why="every epoch, 0 included, plays the evaluation set")
+    evaluation: Evaluation = Evaluation.test  # the set played after every epoch: test, or validation for choices
+    final_throws: int = ranged(0, ge=0, le=200, why="the final set's 200 throws at most; 0: none")
+    learn_from: LearnFrom = LearnFrom.successes  # the training trials CrKR learns from
+    failure_cost: float = ranged(1.0, ge=0.0, le=1.0, why="eq. 8's range")
     demonstrations: int = ranged(5, ge=1)
     demo_selection: DemoSelection = DemoSelection.spread  # farthest-point order over a pool, or as drawn
     demo_pool: int = ranged(200, ge=1)  # candidate throws drawn for "spread"

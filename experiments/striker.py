@@ -1,10 +1,13 @@
 """The table-tennis learning loop of Fig. 9 from its config: :class:`rskills.skill.LearningLoop` (topics written: its
 module docstring, :mod:`rskills.skill.loop`).
 
-``experiment.state_source`` "launch" decides on the throw's exact launch state, "ekf" on the ball EKF's estimate
-at ``experiment.decision_time`` of the simulated motion capture's view (``mocap_*``, ``tracker`` group, gate
-``tracker_gate``; :mod:`rskills.skill.state`). ``experiment.backend`` "fast" runs trials on the raw-MuJoCo
-simulator, "composer" through the dm_control environment (:mod:`rskills.skill.composer`): the same records.
+``experiment.evaluation`` "test" plays the thesis's test set after every epoch and then the final set
+(``final_throws``); "validation" plays the validation set, and never the final set: the runs that choose methods and
+parameters (:data:`rskills.sim.thrower.THROW_SETS`). ``experiment.state_source`` "launch" decides on the throw's
+exact launch state, "ekf" on the ball EKF's estimate at ``experiment.decision_time`` of the simulated motion
+capture's view (``mocap_*``, ``tracker`` group, gate ``tracker_gate``; :mod:`rskills.skill.state`).
+``experiment.backend`` "fast" runs trials on the raw-MuJoCo simulator, "composer" through the dm_control environment
+(:mod:`rskills.skill.composer`): the same records.
 """
 
 from __future__ import annotations
@@ -48,7 +51,9 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
     policy = Policy.crkr(bounds, kernel=exp.kernel, lam=learner.lam, variance=learner.variance,
                          sparsification=learner.sparsification, budget=learner.budget)
     loop = LearningLoop(policy=policy, robot=robot, state_source=source, striker=striker, rng=rng,
-                        train_throws=exp.train_throws, test_throws=exp.test_throws,
+                        train_throws=exp.train_throws, test_throws=exp.test_throws, evaluation=exp.evaluation,
+                        final_throws=exp.final_throws if exp.evaluation == "test" else 0,
+                        learn_from=exp.learn_from, failure_cost=exp.failure_cost,
                         demonstrations=exp.demonstrations, demo_selection=exp.demo_selection,
                         demo_pool=exp.demo_pool, record_trials=exp.record_trials,
                         record_last_epoch=exp.record_last_epoch, record_every=exp.record_every, name=exp.name,

@@ -34,6 +34,7 @@ from experiments import schema
 from rskills.logs import viewer
 from rskills.sim import robots
 from rskills.sim.robots import RobotSpec
+from rskills.sim.thrower import THROW_SETS
 from rskills.sim.world import CAMERA_RATE
 from rskills.skill.state import MIN_FRAMES
 
@@ -174,6 +175,10 @@ def check_striker(cfg: DictConfig) -> None:
                               f"must be in [{earliest:.4f}, t_hit_max - swing_duration = {latest:g}) s with "
                               f"state_source=ekf: the tracker needs {MIN_FRAMES} frames at {CAMERA_RATE:g} Hz, and "
                               f"a swing must still end by t_hit_max")
+    size = THROW_SETS[exp.evaluation].size
+    if exp.test_throws > size:
+        raise ConfigError("experiment.test_throws", exp.test_throws,
+                          f"must be at most the {exp.evaluation} set's {size} throws (experiment.evaluation)")
     if exp.demo_selection == "spread" and exp.demo_pool < exp.demonstrations:
         raise ConfigError("experiment.demo_pool", exp.demo_pool,
                           f"must be at least experiment.demonstrations={exp.demonstrations} with "

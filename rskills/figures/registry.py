@@ -77,6 +77,7 @@ FIGURES = {name: FigureSpec(name, name)
            for name in ("fig2", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig11", "sparsification",
                         "tracking")}
 FIGURES["fig1"] = FigureSpec("fig1", "play")
-FIGURES["policy"] = FigureSpec("policy", "fig9", job="learner.lam=1.0,seed=0")  # the best λ's first seed
+# λ = 1's first seed on the launch state (the policy's input is then the launch box the figure sweeps)
+FIGURES["policy"] = FigureSpec("policy", "fig9", job="experiment.state_source=launch,learner.lam=1.0,seed=0")
 FIGURES["lambda_sweep"] = FigureSpec("lambda_sweep", "lambda_sweep", sweep=True)
 FIGURES["fig9"] = FigureSpec("fig9", "fig9", sweep=True)

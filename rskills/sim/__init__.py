@@ -7,7 +7,8 @@ Importing ``rskills.sim`` imports nothing else: each name below is imported from
   :mod:`~rskills.sim.jaco`, the registry in :mod:`~rskills.sim.robots`).
 * :class:`Simulator` — raw ``MjModel``/``MjData`` for learning loops (:mod:`~rskills.sim.simulator`).
 * :func:`make_env`, :class:`TableTennisTask`, :class:`TableTennisArena` — the composer environment (same model).
-* :class:`Thrower`, :func:`test_set` — launch states; :func:`fly_ball` — ball-only flights at 120 Hz.
+* :class:`Thrower`, :func:`test_set`, :func:`throw_set` — launch states and the fixed evaluation sets;
+  :func:`fly_ball` — ball-only flights at 120 Hz.
 * :func:`run_trial`, :class:`TrialRunner` — one trial: throw, swing, referee (:mod:`~rskills.sim.trial`);
   :class:`ArmController` (:mod:`~rskills.sim.control`), :func:`check_swing`, :class:`SwingRefused`
   (:mod:`~rskills.sim.swing_check`), :class:`CollisionChecker`, :class:`Referee`, :class:`TrialOutcome`;
@@ -24,6 +25,7 @@ _NAMES = {
     "drop_bounce_height": "calibration", "hold_torques": "calibration", "paddle_restitution": "calibration",
     "fly_ball": "flight", "Contact": "simulator", "Simulator": "simulator",
     "LAUNCH_HIGH": "thrower", "LAUNCH_LOW": "thrower", "Thrower": "thrower", "test_set": "thrower",
+    "THROW_SETS": "thrower", "throw_set": "thrower",
     "BASE_POSITION": "world", "STEPS_PER_FRAME": "world", "TABLE_HEIGHT": "world", "TIMESTEP": "world",
     "compile_world": "entities", "RobotSpec": "spec", "get_robot": "robots",
     "make_env": "environment", "TableTennisTask": "environment", "TableTennisArena": "entities",

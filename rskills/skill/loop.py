@@ -2,9 +2,12 @@
 
 :class:`LearningLoop` starts the policy from ``demonstrations`` successful scripted strikes
 (:mod:`rskills.skill.demonstrations`). Epoch 0 is the test set played by that initial policy; every later epoch
-plays ``train_throws`` exploration throws (γ drawn from CrKR, truncated to the output bounds; only successful trials
-are added) and then the fixed test set (the mean, clipped to the output bounds). The state is the state source's
-(:mod:`rskills.skill.state`): a swing that would start before the decision is infeasible. Without Hydra::
+plays ``train_throws`` exploration throws (γ drawn from CrKR, truncated to the output bounds; which trials are added
+is ``learn_from``'s: the successful ones, as the thesis, or every executed one with its cost) and then the fixed
+evaluation set (the mean, clipped to the output bounds): the ``test`` set, or for choosing methods and parameters
+the ``validation`` set (:data:`rskills.sim.thrower.THROW_SETS`). After the last epoch the final policy plays the
+``final`` set once (``final_throws`` of it; 0: not). The state is the state source's (:mod:`rskills.skill.state`):
+a swing that would start before the decision is infeasible. Without Hydra::
 
     policy = Policy.crkr(output_bounds(), lam=1.0)
     loop = LearningLoop(robot=BIOROB, policy=policy, state_source=LaunchState(), rng=np.random.default_rng(0))
@@ -12,9 +15,10 @@ are added) and then the fixed test set (the mean, clipped to the output bounds).
 
 Topics written:
 
-- ``/learner/sample`` — every sample given to CrKR: the demonstrations (time 0), then successful training
-  trials (time: the trial's);
-- ``/trials`` — one record per trial (``index`` counts every trial): ``epoch``, ``test`` (0 training, 1 test),
+- ``/learner/sample`` — every sample given to CrKR: the demonstrations (time 0), then the training trials
+  ``learn_from`` keeps (time: the trial's);
+- ``/trials`` — one record per trial (``index`` counts every trial): ``epoch``, ``test`` (0 training, 1 the
+  per-epoch evaluation set, 2 the final set),
   ``hit``, ``success``, ``returned``, ``cost``, ``executed``, ``infeasible`` (1 if no swing could be planned or it
   was refused), ``t_hit``, ``state`` (6,) and ``goal`` (13,), ``decision_time`` [s], ``state_true`` (6,) (the
   ball's true state then) and ``state_error`` (6,) (``state − state_true``; zero for the launch state; NaN if the
@@ -22,7 +26,10 @@ Topics written:
 - ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_return_rate`` (successes
   landing on the far half, :mod:`rskills.sim.referee`), ``test_cost``, ``test_infeasible_rate``,
   ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``,
-  ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials);
+  ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials); the
+  ``test_*`` rates are the evaluation set's (a validation run's config says ``evaluation: validation``);
+- ``/final`` — once, after the last epoch (time = the last epoch + 1), if ``final_throws``: ``final_hit_rate``,
+  ``final_success_rate``, ``final_return_rate``, ``final_cost``, ``final_infeasible_rate``, ``final_throws``;
 - ``/trial/...`` — the planned and executed trajectories, ball, paddle, arm and outcome (:mod:`rskills.sim.trial`)
   of every ``record_trials``-th trial (by ``index``; 0: none) and, if ``record_last_epoch``, of every test trial
   of the last epoch; the executed trajectory keeps every ``record_every``-th control block
@@ -43,7 +50,7 @@ import numpy as np
 
 from rskills.sim.robots import BIOROB
 from rskills.sim.spec import RobotSpec
-from rskills.sim.thrower import Thrower, test_set
+from rskills.sim.thrower import THROW_SETS, Thrower, throw_set
 from rskills.skill.demonstrations import demonstrations
 from rskills.skill.policy import Policy
 from rskills.skill.recording import Thinned
@@ -58,6 +65,13 @@ TRIAL_STREAM = 1
 """First key of the motion capture's noise stream of a trial: (TRIAL_STREAM, trial index)."""
 STATE_DIM = 6
 """The ball's state ``[p, v]``."""
+EVALUATIONS = ("test", "validation")
+"""The sets an epoch may be evaluated on (:data:`rskills.sim.thrower.THROW_SETS`)."""
+LEARN_FROM = ("successes", "all")
+"""Which training trials CrKR learns from: the successful ones (the thesis), or every executed one with its cost
+(Kober et al.'s CrKR: a failure's high cost widens the variance and weakens its pull on the mean)."""
+FINAL, TESTING, TRAINING = 2, 1, 0
+"""``/trials`` ``test`` of a final-set, an evaluation-set and a training trial."""
 
 
 class LearningLoop:
@@ -78,7 +92,16 @@ class LearningLoop:
     rng : numpy.random.Generator
         Draws the throws and explores; a tracked state's noise streams derive from its seed.
     train_throws, test_throws : int
-        Throws per epoch; the test set is the fixed :func:`rskills.sim.test_set`.
+        Exploration throws per epoch, and how many of the evaluation set (its first; at most its size) are played.
+    evaluation : {"test", "validation"}
+        The fixed set played after every epoch (:func:`rskills.sim.thrower.throw_set`).
+    final_throws : int
+        Throws of the final set the final policy plays after the last epoch (0: none; at most its size).
+    learn_from : {"successes", "all"}
+        :data:`LEARN_FROM`.
+    failure_cost : float
+        The cost given to a failed trial learned from (``learn_from="all"``), in [0, 1]: a miss's eq. 8 cost can
+        be low when the ball passed near the paddle; the sample's cost is the larger of the two.
     demonstrations, demo_selection, demo_pool
         See :func:`rskills.skill.demonstrations.demonstrations`.
     record_trials, record_last_epoch, record_every
@@ -93,14 +116,29 @@ class LearningLoop:
 
     def __init__(self, *, policy: Policy, robot: RobotSpec = BIOROB, state_source=None, striker: Striker | None = None,
                  thrower: Thrower | None = None, rng: np.random.Generator, train_throws: int = 50,
-                 test_throws: int = 50, demonstrations: int = 5, demo_selection: str = "spread",
+                 test_throws: int = 50, evaluation: str = "test", final_throws: int = 0,
+                 learn_from: str = "successes", failure_cost: float = 1.0, demonstrations: int = 5,
+                 demo_selection: str = "spread",
                  demo_pool: int = 200, record_trials: int = 0, record_last_epoch: bool = False,
                  record_every: int = 1, swing_duration: float = 0.5, name: str = "striker",
                  progress: Callable[[Iterable, int], Iterable] | None = None) -> None:
         if record_trials < 0 or record_every < 1:
             raise ValueError(f"record_trials must be >= 0 (0: none) and record_every >= 1, got {record_trials} and "
                              f"{record_every}")
+        if evaluation not in EVALUATIONS:
+            raise ValueError(f"evaluation must be one of {list(EVALUATIONS)}, got {evaluation!r}")
+        if learn_from not in LEARN_FROM:
+            raise ValueError(f"learn_from must be one of {list(LEARN_FROM)}, got {learn_from!r}")
+        if not 0.0 <= failure_cost <= 1.0:
+            raise ValueError(f"failure_cost must be in [0, 1] (eq. 8's range), got {failure_cost}")
+        for key, n, least, chosen in (("test_throws", test_throws, 1, evaluation),
+                                      ("final_throws", final_throws, 0, "final")):
+            if not least <= n <= THROW_SETS[chosen].size:
+                raise ValueError(f"{key} must be in [{least}, {THROW_SETS[chosen].size}] (the {chosen} set's size), "
+                                 f"got {n}")
         self.policy, self.robot, self.rng = policy, robot, rng
+        self.evaluation, self.final_throws = evaluation, final_throws
+        self.learn_from, self.failure_cost = learn_from, float(failure_cost)
         self.state_source = state_source if state_source is not None else LaunchState()
         self.striker = striker if striker is not None else Striker(robot, swing_duration)
         self.thrower = thrower if thrower is not None else Thrower()
@@ -139,18 +177,20 @@ class LearningLoop:
             policy.fit(states[:fitted], goals[:fitted], costs[:fitted])
             for s, g, c in zip(states[fitted:], goals[fitted:], costs[fitted:], strict=True):
                 policy.learn(s, g, c)
-        tests = list(zip(*test_set(self.test_throws), strict=True))
+        tests = list(zip(*throw_set(self.evaluation, self.test_throws), strict=True))
         schedule = range(first_epoch, epochs + 1)
         for epoch in self.progress(schedule, len(schedule)):
             started = time.perf_counter()
             train, errors = [], []
             if epoch > 0:
                 for _ in range(self.train_throws):
-                    decision, goal, outcome, t = self.trial(self.thrower.sample(rng), epoch, epochs, False, recorder)
+                    decision, goal, outcome, t = self.trial(self.thrower.sample(rng), epoch, epochs, TRAINING,
+                                                            recorder)
                     train.append(outcome)
                     errors.append(decision.error)
-                    if outcome.success:
-                        state, cost = decision.state, float(outcome.cost)
+                    cost = self.learned_cost(outcome)
+                    if cost is not None:
+                        state = decision.state
                         policy.learn(state, goal, cost)
                         states.append(state)
                         goals.append(np.asarray(goal, dtype=float))
@@ -158,7 +198,7 @@ class LearningLoop:
                         recorder.learner_sample(t, state, goal, cost)
             test = []
             for throw in tests:
-                decision, _, outcome, _ = self.trial(throw, epoch, epochs, True, recorder)
+                decision, _, outcome, _ = self.trial(throw, epoch, epochs, TESTING, recorder)
                 test.append(outcome)
                 errors.append(decision.error)
             seconds = (time.perf_counter() - started) / (len(train) + len(test))
@@ -172,14 +212,34 @@ class LearningLoop:
                                 {"states": np.array(states).reshape(-1, STATE_DIM),
                                  "goals": np.array(goals).reshape(-1, OUTPUT_DIM),
                                  "costs": np.array(costs, dtype=float)})
+        if self.final_throws:
+            self.final(epochs, recorder)
 
-    def trial(self, throw, epoch: int, epochs: int, testing: bool, recorder):
-        """One trial: decide, act (test) or explore (training), plan, execute, referee, record ``/trials``.
+    def learned_cost(self, outcome) -> float | None:
+        """The cost CrKR learns a training trial with, or None if it is not learned from (``learn_from``)."""
+        if outcome.success:
+            return float(outcome.cost)
+        if self.learn_from == "all" and outcome.executed:
+            return max(float(outcome.cost), self.failure_cost)
+        return None
+
+    def final(self, epochs: int, recorder) -> None:
+        """The final policy plays the first ``final_throws`` of the final set once; ``/final`` records its rates."""
+        outcomes = [self.trial(throw, epochs, epochs, FINAL, recorder)[2]
+                    for throw in zip(*throw_set("final", self.final_throws), strict=True)]
+        values = {f"final_{key}": value for key, value in outcome_rates(outcomes).items()}
+        recorder.metrics("/final", time=float(epochs + 1), final_throws=len(outcomes), **values)
+        log.info("%s final set (%d throws): hit %.2f success %.2f", self.name, len(outcomes),
+                 values["final_hit_rate"], values["final_success_rate"])
+
+    def trial(self, throw, epoch: int, epochs: int, kind: int, recorder):
+        """One trial: decide, act (evaluation and final sets) or explore (training), plan, execute, referee, record
+        ``/trials`` (``kind``: :data:`TRAINING`, :data:`TESTING` or :data:`FINAL`).
 
         Returns (decision, goal, outcome, record time)."""
-        index = self.index
-        recorded = (self.record_trials > 0 and index % self.record_trials == 0) \
-            or (self.record_last_epoch and testing and epoch == epochs)
+        index, testing = self.index, kind != TRAINING
+        recorded = kind != FINAL and ((self.record_trials > 0 and index % self.record_trials == 0)
+                                      or (self.record_last_epoch and testing and epoch == epochs))
         decision = self.state_source(self.striker.sim, throw, (TRIAL_STREAM, index))
         state = decision.state
         if decision.known:
@@ -192,7 +252,7 @@ class LearningLoop:
         if recorded:
             trial_recorder = recorder if self.record_every == 1 else Thinned(recorder, self.record_every)
         outcome = self.striker.play(throw, plan, trial_recorder, record_every=self.record_every, index=index, time=t)
-        recorder.trial(t, index, epoch=epoch, test=int(testing), hit=outcome.hit, success=outcome.success,
+        recorder.trial(t, index, epoch=epoch, test=kind, hit=outcome.hit, success=outcome.success,
                        returned=outcome.returned, cost=float(outcome.cost), executed=outcome.executed,
                        infeasible=int(outcome.infeasible is not None),
                        t_hit=float(outcome.t_hit), state=state, goal=np.asarray(goal, dtype=float),
@@ -205,14 +265,7 @@ def epoch_metrics(epoch: int, train: list, test: list, errors: list, policy: Pol
     """The ``/epoch`` record's values (module docstring) from an epoch's outcomes, decision errors (6,) each and
     wall-clock ``seconds`` per trial; training rates only if there was training (the log takes finite numbers
     only)."""
-    values = {
-        "epoch": epoch,
-        "test_hit_rate": float(np.mean([o.hit for o in test])),
-        "test_success_rate": float(np.mean([o.success for o in test])),
-        "test_return_rate": float(np.mean([o.returned for o in test])),
-        "test_cost": float(np.mean([o.cost for o in test])),
-        "test_infeasible_rate": float(np.mean([o.infeasible is not None for o in test])),
-    }
+    values = {"epoch": epoch, **{f"test_{key}": value for key, value in outcome_rates(test).items()}}
     if train:
         values["train_hit_rate"] = float(np.mean([o.hit for o in train]))
         values["train_success_rate"] = float(np.mean([o.success for o in train]))
@@ -225,3 +278,14 @@ def epoch_metrics(epoch: int, train: list, test: list, errors: list, policy: Pol
         values["state_error_position"] = float(np.mean(np.linalg.norm(errors[:, :3], axis=1)))
         values["state_error_velocity"] = float(np.mean(np.linalg.norm(errors[:, 3:], axis=1)))
     return values
+
+
+def outcome_rates(outcomes: list) -> dict:
+    """``hit_rate``, ``success_rate``, ``return_rate``, mean ``cost`` and ``infeasible_rate`` of trial outcomes."""
+    return {
+        "hit_rate": float(np.mean([o.hit for o in outcomes])),
+        "success_rate": float(np.mean([o.success for o in outcomes])),
+        "return_rate": float(np.mean([o.returned for o in outcomes])),
+        "cost": float(np.mean([o.cost for o in outcomes])),
+        "infeasible_rate": float(np.mean([o.infeasible is not None for o in outcomes])),
+    }

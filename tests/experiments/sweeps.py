@@ -14,7 +14,8 @@ from paths import ROOT
 
 from rskills.logs import LogReader
 
-SMALL = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=5", "experiment.test_throws=5",
+SMALL = ("experiment=fig9", "experiment.final_throws=0",
+         "experiment.epochs=2", "experiment.train_throws=5", "experiment.test_throws=5",
          "experiment.demonstrations=2", "learner.lam=0.1,1.0", "seed=0,1", "logging.progress=false",
          "logging.chunk_size=2048")
 """2 λ × 2 seeds × 2 epochs of 5 exploration and 5 test throws (plus epoch 0), 2 demonstrations."""

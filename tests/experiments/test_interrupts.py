@@ -53,7 +53,8 @@ def test_sigterm_leaves_a_readable_log_and_the_status_interrupted(tmp_path, capl
     assert (run_dir / "status").read_text() == "complete\n"
 
 
-TINY = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=2", "experiment.test_throws=2",
+TINY = ("experiment=fig9", "experiment.final_throws=0",
+        "experiment.epochs=2", "experiment.train_throws=2", "experiment.test_throws=2",
         "experiment.demonstrations=2", "logging.progress=false", "logging.chunk_size=2048")
 
 

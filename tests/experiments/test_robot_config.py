@@ -73,7 +73,8 @@ def test_a_simulated_robot_without_six_joints_fails_at_start_up(compose_config, 
 
 
 def test_the_striker_plans_and_executes_with_the_overridden_velocity_limit(tmp_path):
-    reader = run(tmp_path, "experiment=fig9", "experiment.epochs=1", "experiment.train_throws=6",
+    reader = run(tmp_path, "experiment=fig9", "experiment.final_throws=0",
+                 "experiment.epochs=1", "experiment.train_throws=6",
                  "experiment.test_throws=4", "logging.progress=false", *FAST)
     trials = reader.read("/trials")
     peaks = np.array([np.max(np.abs(r.outcome["goal"][6:12])) for r in trials])
@@ -95,7 +96,8 @@ def test_the_tracking_study_runs_with_an_overridden_robot(tmp_path):
 
 def test_the_striker_runs_on_the_jaco(compose_config, tmp_path):
     assert check_config(compose_config("experiment=fig9", "robot=jaco")) == JACO
-    reader = run(tmp_path, "experiment=fig9", "experiment.epochs=1", "experiment.train_throws=4",
+    reader = run(tmp_path, "experiment=fig9", "experiment.final_throws=0",
+                 "experiment.epochs=1", "experiment.train_throws=4",
                  "experiment.test_throws=4", "logging.progress=false", "robot=jaco")
     trials = reader.read("/trials")
     assert len(trials) == 12 and all(r.outcome["executed"] for r in trials)

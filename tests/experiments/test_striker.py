@@ -78,14 +78,38 @@ def test_a_short_learning_run_logs_epochs_and_is_reproducible(tmp_path):
     assert outcomes(second) == outcomes(first)
 
 
-def test_fig9_is_drawn_from_one_run_per_lambda(tmp_path):
+def test_fig9_is_drawn_per_state_source_and_lambda_with_the_final_set(tmp_path):
     from rskills.figures import FIGURES
+    from rskills.sim.thrower import throw_set
 
-    readers = [run(tmp_path / f"lam{lam}", "experiment=fig9", f"learner.lam={lam}", "experiment.epochs=1",
-                   "experiment.train_throws=4", "experiment.test_throws=4") for lam in (0.01, 0.1)]
-    assert [len(r.read("/epoch")) for r in readers] == [2, 2]  # epoch 0 (demonstrations only) and epoch 1
+    tiny = ("experiment=fig9", "experiment.epochs=1", "experiment.train_throws=4", "experiment.test_throws=4",
+            "experiment.final_throws=3", "experiment.demonstrations=3")
+    readers = [run(tmp_path / f"lam{lam}", *tiny, f"learner.lam={lam}") for lam in (0.01, 0.1)]
+    readers.append(run(tmp_path / "ekf", *tiny, "learner.lam=0.1", "experiment.state_source=ekf"))
+    assert [len(r.read("/epoch")) for r in readers] == [2, 2, 2]  # epoch 0 (demonstrations only) and epoch 1
+    for reader in readers:  # the final policy played the final set's first 3 throws once, after the last epoch
+        final_trials = [r.outcome for r in reader.read("/trials") if r.outcome["test"] == 2]
+        if reader is not readers[-1]:  # the launch state is the throw's (the EKF's is a later one)
+            np.testing.assert_allclose([o["state_true"] for o in final_trials], np.hstack(throw_set("final", 3)))
+        assert [o["epoch"] for o in final_trials] == [1, 1, 1]
+        (final,) = [m.values for m in reader.read("/final")]
+        assert final["final_throws"] == 3
+        assert final["final_success_rate"] == np.mean([o["success"] for o in final_trials])
     figure = FIGURES["fig9"].draw(readers)
-    assert len(figure.axes[1].lines) == 2
+    assert len(figure.axes) == 6  # a row of three panels per state source
+    assert "launch state" in figure.axes[0].get_title() and "EKF" in figure.axes[3].get_title()
+    assert len([line for line in figure.axes[1].lines if line.get_marker() == "o"]) == 2  # a curve per λ
+    assert [t.get_text() for t in figure.axes[0].get_xticklabels()][-1] == "F"  # the final set beside the last epoch
+
+
+def test_a_validation_run_plays_the_validation_set_and_never_the_final_set(tmp_path):
+    from rskills.sim.thrower import throw_set
+
+    reader = run(tmp_path, "experiment=fig9", "experiment.epochs=0", "experiment.evaluation=validation",
+                 "experiment.test_throws=3", "experiment.demonstrations=2")  # fig9's final_throws=200 is ignored
+    trials = [r.outcome for r in reader.read("/trials")]
+    np.testing.assert_allclose([o["state_true"] for o in trials], np.hstack(throw_set("validation", 3)))
+    assert "/final" not in reader.topics() and all(o["test"] == 1 for o in trials)
 
 
 @pytest.mark.slow
@@ -122,7 +146,8 @@ def test_the_launcher_and_the_number_of_workers_do_not_change_results(tmp_path):
 @pytest.mark.slow
 def test_a_sweep_records_every_nth_trial_and_the_last_test_set_decimated(tmp_path, sim):
     every, nth = 5, 4
-    config = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=3", "experiment.test_throws=3",
+    config = ("experiment=fig9", "experiment.final_throws=0",
+              "experiment.epochs=2", "experiment.train_throws=3", "experiment.test_throws=3",
               "experiment.demonstrations=2", f"experiment.record_trials={nth}", "logging.progress=false")
     reader = run(tmp_path / "thinned", *config, f"experiment.record_every={every}")
     full = run(tmp_path / "full", *config, "experiment.record_every=1")
@@ -149,7 +174,8 @@ def test_a_sweep_records_every_nth_trial_and_the_last_test_set_decimated(tmp_pat
 
 
 def test_recording_can_be_switched_off_and_bad_recording_options_fail(tmp_path):
-    reader = run(tmp_path / "off", "experiment=fig9", "experiment.epochs=1", "experiment.train_throws=2",
+    reader = run(tmp_path / "off", "experiment=fig9", "experiment.final_throws=0",
+                 "experiment.epochs=1", "experiment.train_throws=2",
                  "experiment.test_throws=2", "experiment.demonstrations=2", "experiment.record_trials=0",
                  "experiment.record_last_epoch=false", "logging.progress=false")
     assert not [t for t in reader.topics() if t.startswith("/trial/")]

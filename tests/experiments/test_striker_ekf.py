@@ -6,7 +6,8 @@ from paths import run
 
 from rskills.sim import Simulator, fly_ball
 
-EKF = ("experiment=fig9", "experiment.epochs=1", "experiment.train_throws=6", "experiment.test_throws=4",
+EKF = ("experiment=fig9", "experiment.final_throws=0",
+       "experiment.epochs=1", "experiment.train_throws=6", "experiment.test_throws=4",
        "experiment.demonstrations=3", "experiment.state_source=ekf", "experiment.decision_time=0.1",
        "experiment.record_trials=1", "logging.progress=false")
 

@@ -11,9 +11,11 @@ from experiments.run import run_experiment
 from rskills.logs import resume
 from rskills.logs.resume import CheckpointError, RunDirectory
 
-# ANMS's subset is exercised: a budget of 3 samples is exceeded after the first successful training throws.
-TINY = ("experiment=fig9", "experiment.epochs=3", "experiment.train_throws=3", "experiment.test_throws=3",
-        "experiment.demonstrations=2", "learner.budget=3", "logging.progress=false", "logging.chunk_size=2048")
+# ANMS's subset is exercised: a budget of 3 samples is exceeded after the first training throws (every executed one
+# is learned from, failures with their cost); the final set is played after the last epoch.
+TINY = ("experiment=fig9", "experiment.final_throws=2", "experiment.learn_from=all", "experiment.epochs=3",
+        "experiment.train_throws=3", "experiment.test_throws=3", "experiment.demonstrations=2",
+        "learner.budget=3", "logging.progress=false", "logging.chunk_size=2048")
 WALL_CLOCK = {"seconds_per_trial"}
 
 

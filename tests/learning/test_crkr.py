@@ -74,6 +74,23 @@ def test_variance_at_a_training_state_shrinks_with_its_cost():
     assert variances[-1] < 1e-6
 
 
+def test_a_failed_sample_pulls_the_mean_less_and_leaves_more_variance():
+    """Learning from every trial with its cost (Kober et al.'s CrKR): a success at s = 0 played γ = 0; at s = 0.3 a
+    trial played γ = 1. Given as a failure (cost 1), it pulls the mean at 0.3 toward 1 less than as a success (cost
+    0.001), and the variance there stays wider, so exploration keeps searching around it."""
+    kernel = SE(1.0, 0.5)
+    states, outputs = np.array([[0.0], [0.3]]), np.array([[0.0], [1.0]])
+    means, variances = {}, {}
+    for label, cost in (("success", 0.001), ("failure", 1.0)):
+        model = CrKR(kernel, lam=1.0).fit(states, outputs, [0.001, cost])
+        mean, var = model.predict(states[1], return_var=True)
+        means[label], variances[label] = mean[0], var[0]
+    without = CrKR(kernel, lam=1.0).fit(states[:1], outputs[:1], [0.001]).predict(states[1])[0]
+    assert without < means["failure"] < means["success"] < 1.0
+    assert means["success"] - without > 2 * (means["failure"] - without)
+    assert variances["failure"] > 2 * variances["success"]
+
+
 def test_kober_variance_is_thesis_plus_lambda():
     thesis = refit(PER_OUTPUT, S, GAMMA, COSTS)
     kober = refit(PER_OUTPUT, S, GAMMA, COSTS, variance="kober")

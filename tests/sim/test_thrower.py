@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from rskills.sim import BASE_POSITION, LAUNCH_HIGH, LAUNCH_LOW, TABLE_HEIGHT, Thrower, fly_ball
+from rskills.sim import BASE_POSITION, LAUNCH_HIGH, LAUNCH_LOW, TABLE_HEIGHT, THROW_SETS, Thrower, fly_ball, throw_set
 from rskills.sim import test_set as throws
 from rskills.sim.arm import LINK_OFFSETS
 from rskills.sim.world import TABLE_CENTRE_X, TABLE_CENTRE_Y, TABLE_LENGTH, TABLE_WIDTH
@@ -29,6 +29,51 @@ def test_test_set_is_fixed():
     p2, v2 = Thrower().test_set(50, 1234)
     np.testing.assert_array_equal(p, p2)
     np.testing.assert_array_equal(v, v2)
+
+
+FIRST_AND_LAST = {
+    "validation": ([-0.455757, -2.0, 1.703836, -0.107628, 2.951342, 2.435697],
+                   [-0.55971, -2.0, 1.871193, -0.226346, 3.196564, 2.710795]),
+    "test": ([-0.26165, -2.0, 2.011623, -0.119154, 2.909549, 2.309046],
+             [-0.574451, -2.0, 1.551631, -0.022566, 2.906979, 2.381825]),
+    "final": ([-0.633294, -2.0, 1.924618, 0.099431, 2.866735, 2.475028],
+              [-0.575252, -2.0, 1.776601, -0.094677, 2.860425, 2.398467]),
+}
+"""Each set's first and last throw when the protocol was fixed (issue 13): a changed seed, size or generator fails."""
+
+
+def test_the_three_throw_sets_are_fixed():
+    assert {name: s.size for name, s in THROW_SETS.items()} == {"validation": 100, "test": 50, "final": 200}
+    for name, (first, last) in FIRST_AND_LAST.items():
+        p, v = throw_set(name)
+        states = np.hstack([p, v])
+        assert states.shape == (THROW_SETS[name].size, 6)
+        np.testing.assert_allclose(states[0], first, atol=1e-6)
+        np.testing.assert_allclose(states[-1], last, atol=1e-6)
+        np.testing.assert_array_equal(states, np.hstack(throw_set(name)))  # drawn anew, the same
+    np.testing.assert_array_equal(np.hstack(throw_set("test")), np.hstack(throws()))  # the thesis's test set
+
+
+def test_the_three_throw_sets_are_disjoint_and_their_seeds_distinct_from_run_seeds():
+    seeds = [s.seed for s in THROW_SETS.values()]
+    assert len(set(seeds)) == 3 and not set(seeds) & set(range(100))  # sweeps seed their training throws 0, 1, ...
+    sets = {name: np.hstack(throw_set(name)) for name in THROW_SETS}
+    low, high = LAUNCH_LOW, LAUNCH_HIGH
+    varying = high > low
+    for a in sets:
+        for b in sets:
+            if a < b:
+                za, zb = (sets[n][:, varying] / (high - low)[varying] for n in (a, b))
+                nearest = np.min(np.linalg.norm(za[:, None] - zb[None], axis=2))
+                assert nearest > 1e-3, f"the {a} and {b} sets share a throw (nearest pair {nearest:.2e} apart)"
+
+
+def test_a_throw_set_names_what_is_wrong():
+    assert throw_set("final", 3)[0].shape == (3, 3)
+    with pytest.raises(ValueError, match="one of"):
+        throw_set("training")
+    with pytest.raises(ValueError, match=r"validation set has 100 throws"):
+        throw_set("validation", 101)
 
 
 def test_bad_arguments():

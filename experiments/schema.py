@@ -357,17 +357,18 @@ class StrikerExperiment:
 
     ``demonstrations`` successful scripted strikes start CrKR (``demo_selection`` "spread": the first throws of a
     farthest-point order over ``demo_pool`` drawn throws, :func:`rskills.skill.strike.spread_order`; "random": the
-    throws as drawn); each epoch has ``train_throws`` exploration
-    throws (``learn_from``: only successful ones are added, or every executed one with its cost, a failure's at
-    least ``failure_cost``) and then the first ``test_throws`` of the fixed ``evaluation`` set (mean policy): the
-    thesis's test set, or the validation set on which methods and parameters are chosen. After the last epoch the
-    final policy plays the first ``final_throws`` of the final set once; a validation run never does
-    (:data:`rskills.sim.thrower.THROW_SETS`).
-    ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared
-    kernel, unit variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s]
-    from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
-    after the ball's first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and
-    tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see :mod:`rskills.skill.state`.
+    throws as drawn); each epoch has ``train_throws`` exploration throws (``learn_from``: only successful ones are
+    added, or every executed one with its cost, a failure's at least ``failure_cost``) and then the first
+    ``test_throws`` of the fixed ``evaluation`` set (mean policy): the thesis's test set, or the validation set on
+    which methods and parameters are chosen. After the last epoch the final policy plays the first ``final_throws``
+    of the final set once; a validation run never does (:data:`rskills.sim.thrower.THROW_SETS`). ``arrival_window``
+    > 0 keeps ``t_hit`` within that many seconds of the ball's predicted arrival at the hitting plane
+    (:mod:`rskills.skill.arrival`). ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's
+    hyper-parameters) or "launch" (one shared kernel, unit variance, length-scales = the launch distribution's
+    ranges). ``t_hit_max`` bounds ``t_hit`` [s] from above; the lower bound is ``swing_duration``. ``state_source``
+    "ekf" decides on the tracker's estimate after the ball's first ``decision_time`` s, seen by the motion capture
+    with the ``mocap_*`` settings and tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see
+    :mod:`rskills.skill.state`.
     """
 
     name: str = MISSING
@@ -380,6 +381,7 @@ class StrikerExperiment:
     final_throws: int = ranged(0, ge=0, le=200, why="the final set's 200 throws at most; 0: none")
     learn_from: LearnFrom = LearnFrom.successes  # the training trials CrKR learns from
     failure_cost: float = ranged(1.0, ge=0.0, le=1.0, why="eq. 8's range")
+    arrival_window: float = ranged(0.0, ge=0.0, why="s around the predicted arrival t_hit is kept in; 0: none")
     demonstrations: int = ranged(5, ge=1)
     demo_selection: DemoSelection = DemoSelection.spread  # farthest-point order over a pool, or as drawn
     demo_pool: int = ranged(200, ge=1)  # candidate throws drawn for "spread"

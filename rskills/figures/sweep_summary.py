@@ -1,5 +1,7 @@
 """A sweep's runs at a glance: ``python -m rskills.figures.sweep_summary results/runs/fig9/sweep`` writes
-``summary.csv`` in the sweep directory, one row per job: λ, seed, status, final test rates, trials, wall time.
+``summary.csv`` in the sweep directory, one row per job: λ, seed, state source, evaluation set, status, the last
+epoch's rates (on the test set, or a validation run's on the validation set), the final set's rates, trials, wall
+time; and prints the mean ± std over seeds of the last epoch's and the final set's success per state source and λ.
 
 A job's status:
 
@@ -35,6 +37,8 @@ from rskills.logs import LogError, LogReader
 FINISHED, INTERRUPTED, MISSING = "finished", "interrupted", "missing"
 RATES = ("test_success_rate", "test_return_rate", "test_hit_rate")
 """The final epoch's rates listed (``/epoch`` of a striker run)."""
+FINAL_RATES = ("final_success_rate", "final_return_rate", "final_hit_rate")
+"""The final set's rates listed (``/final``; NaN for a run that played none)."""
 FILENAME = "summary.csv"
 
 
@@ -48,12 +52,16 @@ class RunSummary:
         The job's directory name (its overrides), or for a missing job its swept overrides.
     lam, seed : float, int or None
         ``learner.lam`` and ``seed`` (None if unknown).
+    state_source, evaluation : str or None
+        ``experiment.state_source`` and ``experiment.evaluation`` (None if the config has none).
     status : str
         ``finished``, ``interrupted`` or ``missing`` (module docstring).
     epochs : int
         The last epoch logged (-1: none).
     test_success_rate, test_return_rate, test_hit_rate : float
-        That epoch's rates (NaN if none).
+        That epoch's rates (NaN if none): on the evaluation set.
+    final_success_rate, final_return_rate, final_hit_rate : float
+        The final policy's rates on the final set (NaN if it played none).
     trials : int
         Trials logged (``/trials``).
     wall_time_s : float
@@ -65,10 +73,15 @@ class RunSummary:
     lam: float | None
     seed: int | None
     status: str
+    state_source: str | None = None
+    evaluation: str | None = None
     epochs: int = -1
     test_success_rate: float = math.nan
     test_return_rate: float = math.nan
     test_hit_rate: float = math.nan
+    final_success_rate: float = math.nan
+    final_return_rate: float = math.nan
+    final_hit_rate: float = math.nan
     trials: int = 0
     wall_time_s: float = math.nan
 
@@ -129,6 +142,7 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
             reader = LogReader(run_dir / "log.mcap")
             epochs = [r.values for r in reader.read("/epoch")] if "/epoch" in reader.topics() else []
             trials = len(reader.read("/trials")) if "/trials" in reader.topics() else 0
+            final = reader.read("/final")[-1].values if "/final" in reader.topics() else {}
     except (FileNotFoundError, LogError):
         return None
     config, metadata = reader.config(), reader.metadata()
@@ -137,8 +151,10 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
     last = epochs[-1] if epochs else {}
     return RunSummary(
         job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
-        status=FINISHED if finished else INTERRUPTED, epochs=int(last.get("epoch", -1)),
-        **{rate: float(last.get(rate, math.nan)) for rate in RATES}, trials=trials,
+        status=FINISHED if finished else INTERRUPTED, state_source=_lookup(config, "experiment.state_source"),
+        evaluation=_lookup(config, "experiment.evaluation"), epochs=int(last.get("epoch", -1)),
+        **{rate: float(last.get(rate, math.nan)) for rate in RATES},
+        **{rate: float(final.get(rate, math.nan)) for rate in FINAL_RATES}, trials=trials,
         wall_time_s=_wall_time(metadata) if finished else math.nan), config
 
 
@@ -194,7 +210,34 @@ def main(argv: list[str] | None = None) -> int:
     path = write_csv(rows, args.sweep_dir / FILENAME)
     counts = {status: sum(row.status == status for row in rows) for status in (FINISHED, INTERRUPTED, MISSING)}
     print(f"wrote {path}: " + ", ".join(f"{n} {status}" for status, n in counts.items()))
+    for line in grouped(rows):
+        print(line)
     return 0
+
+
+def grouped(rows: Sequence[RunSummary]) -> list[str]:
+    """Per state source and λ, over the finished runs: the last epoch's success (on the evaluation set) and the
+    final set's, mean ± std over seeds, as lines of text."""
+    groups: dict[tuple, list[RunSummary]] = {}
+    for row in rows:
+        if row.status == FINISHED:
+            groups.setdefault((str(row.state_source), str(row.evaluation), row.lam), []).append(row)
+    lines = []
+    for (source, evaluation, lam), runs in sorted(groups.items(), key=lambda item: (item[0][:2], item[0][2] or 0)):
+        last = [r.test_success_rate for r in runs]
+        final = [r.final_success_rate for r in runs if math.isfinite(r.final_success_rate)]
+        line = (f"{source} λ={lam}: {evaluation} success at epoch {runs[0].epochs} {_mean_std(last)} "
+                f"(runs {min(last):.2f}–{max(last):.2f}, seeds {sorted(r.seed for r in runs)})")
+        if final:
+            line += f"; final set {_mean_std(final)} (runs {min(final):.2f}–{max(final):.2f})"
+        lines.append(line)
+    return lines
+
+
+def _mean_std(values: Sequence[float]) -> str:
+    mean = sum(values) / len(values)
+    std = math.sqrt(sum((v - mean) ** 2 for v in values) / len(values))
+    return f"{mean:.3f} ± {std:.3f}"
 
 
 if __name__ == "__main__":

@@ -438,7 +438,7 @@ class CrKR:
             return mean
         return (mean, np.sqrt(var)) if return_std else (mean, var)
 
-    def sample(self, S, rng: np.random.Generator) -> np.ndarray:
+    def sample(self, S, rng: np.random.Generator, bounds=None) -> np.ndarray:
         """Exploration (Algorithm 1): each output drawn independently from ``N(γ̄(s), σ²(s))``, truncated to
         ``bounds`` if given (``scipy.stats.truncnorm``).
 
@@ -450,6 +450,8 @@ class CrKR:
             State(s).
         rng : numpy.random.Generator
             Source of randomness.
+        bounds : array_like, shape (G, 2), optional
+            Bounds for this draw instead of the model's own (e.g. narrower for this state).
 
         Returns
         -------
@@ -457,11 +459,14 @@ class CrKR:
         """
         if not isinstance(rng, np.random.Generator):
             raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+        bounds = self.bounds if bounds is None else self._bounds(bounds)
         mean, var = self.predict(S, return_var=True)
         std = np.sqrt(var)
-        if self.bounds is None:
+        if bounds is None:
             return mean + std * rng.standard_normal(mean.shape)
-        low, high = self.bounds[:, 0], self.bounds[:, 1]
+        if bounds.shape[0] != mean.shape[-1]:
+            raise ValueError(f"bounds must have one row per output ({mean.shape[-1]}), got {bounds.shape[0]}")
+        low, high = bounds[:, 0], bounds[:, 1]
         moving = std > 0
         scale = np.where(moving, std, 1.0)
         draw = truncnorm.rvs((low - mean) / scale, (high - mean) / scale, loc=mean, scale=scale,

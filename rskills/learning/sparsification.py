@@ -158,9 +158,9 @@ class SparseCrKR:
         :meth:`CrKR.predict`."""
         return self.crkr.predict(S, return_std=return_std, return_var=return_var)
 
-    def sample(self, S, rng: np.random.Generator) -> np.ndarray:
+    def sample(self, S, rng: np.random.Generator, bounds=None) -> np.ndarray:
         """Exploration by the inner CrKR (Algorithm 1); see :meth:`CrKR.sample`."""
-        return self.crkr.sample(S, rng)
+        return self.crkr.sample(S, rng, bounds)
 
     # ----------------------------------------------------------------------------------------- data
 

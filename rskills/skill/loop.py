@@ -243,7 +243,8 @@ class LearningLoop:
         decision = self.state_source(self.striker.sim, throw, (TRIAL_STREAM, index))
         state = decision.state
         if decision.known:
-            goal = self.policy.act(state) if testing else self.policy.explore(state, self.rng)
+            goal = (self.policy.act(state, decision.time) if testing
+                    else self.policy.explore(state, self.rng, decision.time))
         else:
             goal = np.full(OUTPUT_DIM, np.nan)
         plan = self.striker.plan(goal, decision.time)

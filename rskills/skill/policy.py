@@ -2,7 +2,9 @@
 
 :class:`Policy` wraps a learner (:class:`rskills.learning.CrKR` or :class:`rskills.learning.SparseCrKR`):
 :meth:`Policy.explore` draws γ from CrKR (truncated to the bounds), :meth:`Policy.act` plays the mean clipped to
-the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Policy.learn` adds a sample.
+the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Policy.learn` adds a sample. With an
+``arrival_window``, both keep ``t_hit`` within that window of the ball's predicted arrival at the hitting plane
+(:mod:`rskills.skill.arrival`).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from rskills.learning import SEARD, CrKR, SparseCrKR
 from rskills.learning.kernels import thesis_table_tennis_kernels
 from rskills.learning.sparsification import SCHEMES
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
+from rskills.skill.arrival import arrival_bounds
 
 KERNELS = ("thesis", "launch")
 """The kernel choices (:func:`kernels`)."""
@@ -45,20 +48,32 @@ class Policy:
         Unfitted or fitted; its own ``bounds`` truncate its samples.
     bounds : (G, 2) array
         Lower and upper bound of every output.
+    arrival_window : float
+        [s]; > 0 bounds ``t_hit`` to the ball's predicted arrival ± this (:func:`arrival_bounds`); 0: not.
     """
 
-    def __init__(self, learner, bounds: np.ndarray) -> None:
+    def __init__(self, learner, bounds: np.ndarray, arrival_window: float = 0.0) -> None:
+        if not arrival_window >= 0:
+            raise ValueError(f"arrival_window must be >= 0 s (0: t_hit within the output bounds only), got "
+                             f"{arrival_window}")
         self.learner = learner
         self.bounds = np.asarray(bounds, dtype=float)
+        self.arrival_window = float(arrival_window)
 
     @classmethod
     def crkr(cls, bounds: np.ndarray, *, kernel: str = "thesis", lam: float = 0.01, variance: str = "thesis",
-             sparsification: str = "anms", budget: int = 500) -> Policy:
+             sparsification: str = "anms", budget: int = 500, arrival_window: float = 0.0) -> Policy:
         """CrKR (Algorithm 1) on ``bounds`` with :func:`kernels` ``kernel``, sparsified (Algorithm 2) unless
         ``sparsification`` is "none"."""
         crkr = CrKR(kernels(kernel), lam=lam, variance=variance, bounds=bounds)
         learner = crkr if sparsification == "none" else SparseCrKR(crkr, budget, sparsification)
-        return cls(learner, bounds)
+        return cls(learner, bounds, arrival_window)
+
+    def bounds_at(self, state, decision_time: float = 0.0) -> np.ndarray:
+        """The output bounds (G, 2) for ``state`` decided at ``decision_time`` [s since the launch]."""
+        if self.arrival_window > 0:
+            return arrival_bounds(self.bounds, state, decision_time, self.arrival_window)
+        return self.bounds
 
     def fit(self, states, goals, costs) -> Policy:
         """Fit the learner to ``states`` (n, d), ``goals`` (n, G), ``costs`` (n,). Returns self."""
@@ -69,12 +84,16 @@ class Policy:
         """Add one sample."""
         self.learner.add(state, goal, cost)
 
-    def act(self, state) -> np.ndarray:
-        """The mean goal for ``state``, clipped to the bounds, (G,)."""
-        return np.clip(self.learner.predict(state), self.bounds[:, 0], self.bounds[:, 1])
+    def act(self, state, decision_time: float = 0.0) -> np.ndarray:
+        """The mean goal for ``state``, clipped to the bounds (:meth:`bounds_at`), (G,)."""
+        bounds = self.bounds_at(state, decision_time)
+        return np.clip(self.learner.predict(state), bounds[:, 0], bounds[:, 1])
 
-    def explore(self, state, rng: np.random.Generator) -> np.ndarray:
-        """A goal drawn from CrKR's predictive distribution at ``state`` (truncated to the bounds), (G,)."""
+    def explore(self, state, rng: np.random.Generator, decision_time: float = 0.0) -> np.ndarray:
+        """A goal drawn from CrKR's predictive distribution at ``state`` (truncated to the bounds,
+        :meth:`bounds_at`), (G,)."""
+        if self.arrival_window > 0:
+            return self.learner.sample(state, rng, self.bounds_at(state, decision_time))
         return self.learner.sample(state, rng)
 
     @property

@@ -62,6 +62,8 @@ class RunSummary:
         That epoch's rates (NaN if none): on the evaluation set.
     final_success_rate, final_return_rate, final_hit_rate : float
         The final policy's rates on the final set (NaN if it played none).
+    test_throws, final_throws : int
+        Throws of the evaluation set per epoch, and of the final set (0: none).
     trials : int
         Trials logged (``/trials``).
     wall_time_s : float
@@ -82,6 +84,8 @@ class RunSummary:
     final_success_rate: float = math.nan
     final_return_rate: float = math.nan
     final_hit_rate: float = math.nan
+    test_throws: int = 0
+    final_throws: int = 0
     trials: int = 0
     wall_time_s: float = math.nan
 
@@ -154,7 +158,9 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
         status=FINISHED if finished else INTERRUPTED, state_source=_lookup(config, "experiment.state_source"),
         evaluation=_lookup(config, "experiment.evaluation"), epochs=int(last.get("epoch", -1)),
         **{rate: float(last.get(rate, math.nan)) for rate in RATES},
-        **{rate: float(final.get(rate, math.nan)) for rate in FINAL_RATES}, trials=trials,
+        **{rate: float(final.get(rate, math.nan)) for rate in FINAL_RATES},
+        test_throws=int(_lookup(config, "experiment.test_throws") or 0), final_throws=int(final.get("final_throws", 0)),
+        trials=trials,
         wall_time_s=_wall_time(metadata) if finished else math.nan), config
 
 
@@ -205,6 +211,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures.sweep_summary", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("sweep_dir", type=Path, help="a sweep directory, e.g. results/runs/fig9/sweep")
+    parser.add_argument("--epochs", type=lambda text: [int(e) for e in text.split(",")], default=[],
+                        help="also print the success at these epochs (e.g. 0,5,10,15,20,25), mean ± std over seeds")
     args = parser.parse_args(argv)
     rows = summarize(args.sweep_dir)
     path = write_csv(rows, args.sweep_dir / FILENAME)
@@ -212,12 +220,36 @@ def main(argv: list[str] | None = None) -> int:
     print(f"wrote {path}: " + ", ".join(f"{n} {status}" for status, n in counts.items()))
     for line in grouped(rows):
         print(line)
+    if args.epochs:
+        for line in per_epoch(args.sweep_dir, args.epochs):
+            print(line)
     return 0
+
+
+def per_epoch(sweep_dir: Path, epochs: Sequence[int]) -> list[str]:
+    """Per state source and λ, over the finished runs: the evaluation set's success at ``epochs``, mean ± std over
+    seeds, as the rows of a Markdown table."""
+    groups: dict[tuple, list[dict[int, float]]] = {}
+    for run_dir in sorted(Path(sweep_dir).iterdir()):
+        read = _read(run_dir) if run_dir.is_dir() else None
+        if read is None or read[0].status != FINISHED:
+            continue
+        row, _ = read
+        reader = LogReader(run_dir / "log.mcap")
+        rates = {int(m.values["epoch"]): m.values["test_success_rate"] for m in reader.read("/epoch")}
+        groups.setdefault((str(row.state_source), row.lam), []).append(rates)
+    lines = ["| state | λ | runs | " + " | ".join(f"epoch {e}" for e in epochs) + " |",
+             "|---|---|---|" + "---|" * len(epochs)]
+    for (source, lam), runs in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1] or 0)):
+        cells = [_mean_std([r[e] for r in runs]) if all(e in r for r in runs) else "–" for e in epochs]
+        lines.append(f"| {source} | {lam:g} | {len(runs)} | " + " | ".join(cells) + " |")
+    return lines
 
 
 def grouped(rows: Sequence[RunSummary]) -> list[str]:
     """Per state source and λ, over the finished runs: the last epoch's success (on the evaluation set) and the
-    final set's, mean ± std over seeds, as lines of text."""
+    final set's, mean ± std over seeds, and their difference against its binomial standard error (the two sets'
+    sampling noise, independent sets of the same policies), as lines of text."""
     groups: dict[tuple, list[RunSummary]] = {}
     for row in rows:
         if row.status == FINISHED:
@@ -228,8 +260,12 @@ def grouped(rows: Sequence[RunSummary]) -> list[str]:
         final = [r.final_success_rate for r in runs if math.isfinite(r.final_success_rate)]
         line = (f"{source} λ={lam}: {evaluation} success at epoch {runs[0].epochs} {_mean_std(last)} "
                 f"(runs {min(last):.2f}–{max(last):.2f}, seeds {sorted(r.seed for r in runs)})")
-        if final:
+        if final and len(final) == len(runs):
             line += f"; final set {_mean_std(final)} (runs {min(final):.2f}–{max(final):.2f})"
+            noise = sum(r.test_success_rate * (1 - r.test_success_rate) / max(r.test_throws, 1)
+                        + r.final_success_rate * (1 - r.final_success_rate) / r.final_throws for r in runs)
+            difference = (sum(final) - sum(last)) / len(runs)
+            line += f"; final − last epoch {difference:+.3f} (binomial s.e. {math.sqrt(noise) / len(runs):.3f})"
         lines.append(line)
     return lines
 

@@ -1,5 +1,6 @@
 # @package _global_
-# Fig. 9's learning loop deciding on the ball tracker's estimate (not in `make figures`): the ball flies 0.075 s
+# Fig. 9's learning loop deciding on the ball tracker's estimate alone (`make fig9` sweeps it beside the launch
+# state, as experiment=fig9 experiment.state_source=ekf: the same settings): the ball flies 0.075 s
 # (10 camera frames), the simulated 120 FPS motion capture (2 mm noise, 3 % false detections) sees it, the EKF
 # tracks it, and CrKR maps the estimate [p, v] (world frame) at that frame to the hitting goal; a swing that would
 # start before the decision is infeasible. Sweep it like fig9:

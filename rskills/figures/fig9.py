@@ -45,13 +45,14 @@ def draw(readers: list[LogReader]) -> Figure:
         runs[key].append([m.values for m in reader.read("/epoch")])
         finals[key].append(final_rates(reader))
     sources = [s for s in SOURCE_NAMES if any(key[0] == s for key in runs)] or ["launch"]
-    fig, axes = plt.subplots(len(sources), 3, figsize=(16, 4.5 * len(sources)), sharey=True, squeeze=False)
+    height = 4.5 * len(sources)
+    fig, axes = plt.subplots(len(sources), 3, figsize=(16, height), sharey=True, squeeze=False)
     for row, source in zip(axes, sources, strict=True):
         for lam in sorted(lam for s, lam in runs if s == source):
             draw_lambda(row, runs[source, lam], finals[source, lam], lam)
         for ax, (_, title) in zip(row, PANELS, strict=True):
             ax.set_title(f"{title}\n{SOURCE_NAMES[source]}", fontsize=10)
-            ax.set_xlabel("epoch (50 exploration throws each; 0 = the demonstrations only; F = final set)")
+            ax.set_xlabel("epoch (50 exploration throws each; 0: demonstrations only)")
             ax.grid(alpha=0.3)
             ax.set_ylim(0.0, 1.0)
         row[0].axhline(0.78, color="k", ls="--", lw=0.8, label="thesis: 78 %")
@@ -61,7 +62,7 @@ def draw(readers: list[LogReader]) -> Figure:
                  f" of the {len(readers)} finished runs; F: the final policy on the 200-throw final set)")
     fig.tight_layout()
     if excluded:
-        fig.subplots_adjust(bottom=0.2 / len(sources))
+        fig.subplots_adjust(bottom=1.2 / height)  # room for the note's lines below the x labels
         fig.text(0.01, 0.01, f"not drawn, {len(excluded)} runs: " + "; ".join(excluded), fontsize=7, wrap=True)
     return fig
 

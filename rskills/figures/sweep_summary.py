@@ -201,7 +201,9 @@ def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
         if run is not None and run.status == FINISHED:
             finished.append(reader)
         else:
-            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed} (interrupted)")
+            source = _lookup(reader.config(), "experiment.state_source")
+            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed}"
+                          + (f" experiment.state_source={source}" if source is not None else "") + " (interrupted)")
     for sweep_dir in sorted({reader.path.parent.parent for reader in readers}):
         others += [f"{row.job} (missing)" for row in summarize(sweep_dir) if row.status == MISSING]
     return finished, others

@@ -18,6 +18,7 @@ from rskills.learning.crkr import VARIANCES
 from rskills.learning.sparsification import SCHEMES
 from rskills.logs.recorder import COMPRESSIONS
 from rskills.skill.demonstrations import SELECTIONS
+from rskills.skill.loop import EVALUATIONS, LEARN_FROM
 from rskills.skill.policy import KERNELS
 from rskills.skill.state import GATES
 
@@ -31,6 +32,13 @@ BAD = [  # (overrides, the key the message must name)
     (["experiment=fig9", "experiment.t_hit_max=0.4"], "experiment.t_hit_max"),
     (["experiment=fig9", "experiment.state_source=camera"], "experiment.state_source"),
     (["experiment=fig9", "experiment.kernel=rbf"], "experiment.kernel"),
+    (["experiment=fig9", "experiment.evaluation=validation", "experiment.test_throws=101"], "experiment.test_throws"),
+    (["experiment=fig9", "experiment.test_throws=51"], "experiment.test_throws"),  # the test set has 50
+    (["experiment=fig9", "experiment.final_throws=201"], "experiment.final_throws"),
+    (["experiment=fig9", "experiment.evaluation=training"], "experiment.evaluation"),
+    (["experiment=fig9", "experiment.learn_from=failures"], "experiment.learn_from"),
+    (["experiment=fig9", "experiment.failure_cost=2"], "experiment.failure_cost"),
+    (["experiment=fig9", "experiment.arrival_window=-0.1"], "experiment.arrival_window"),
     (["experiment=fig9", "robot=one_dof"], "robot.name"),
     (["experiment=play", "experiment.demo_selection=best"], "experiment.demo_selection"),
     (["experiment=play", "experiment.demo_pool=3"], "experiment.demo_pool"),
@@ -157,6 +165,7 @@ def test_the_choices_are_the_runners_and_the_librarys():
     assert tuple(schema.Sparsification) == ("none", *SCHEMES)
     assert tuple(schema.StudyScheme) == ("full", *SCHEMES)
     assert tuple(schema.Compression) == tuple(COMPRESSIONS)
+    assert tuple(schema.Evaluation) == EVALUATIONS and tuple(schema.LearnFrom) == LEARN_FROM
 
 
 def test_every_number_of_every_schema_has_a_range():

@@ -200,3 +200,50 @@ def test_an_infeasibility_daqp_reports_is_confirmed_by_piqp_before_it_is_believe
     solution = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
     assert solution.methods == (Method.LAZY_PIQP,)
     _assert_within(solution, HARD_GOAL, HARD_LIMITS)
+
+
+def test_the_likely_active_rows_are_the_acceleration_samples_nearest_the_gaussians_centres(qpmp):
+    plan = qpmp.plan(HARD_GOAL[4])
+    T, dt = plan.t.size, plan.t[1] - plan.t[0]
+    rows = np.flatnonzero(plan.likely_active_rows)
+    assert np.all(plan.limit_groups[rows] == 2)
+    samples = rows - 2 * T
+    assert np.all(np.abs(plan.t[samples][:, None] - plan.basis.centres[None, :]).min(axis=1) <= dt / 2 + 1e-12)
+    assert samples.size == np.unique(np.rint(plan.basis.centres / dt)).size
+    assert not np.any(plan.limited_qp.likely_active & ~plan.limited_qp.candidate)  # fixed rows are never guessed
+
+
+def test_guessing_the_active_rows_changes_daqp_s_path_not_its_answer(monkeypatch):
+    iterations = []
+    solve = lazy_qp.daqp.solve
+
+    def counted(*args, **kwargs):
+        answer = solve(*args, **kwargs)
+        iterations.append(answer[3]["iterations"])
+        return answer
+
+    monkeypatch.setattr(lazy_qp.daqp, "solve", counted)
+    guessed = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    with_guess, iterations[:] = sum(iterations), []
+    cold = QPMP(DEMO)
+    plan = cold.plan(HARD_GOAL[4])
+    monkeypatch.setattr(plan, "likely_active_rows", np.zeros_like(plan.likely_active_rows))
+    unguessed = cold.generate(*HARD_GOAL, limits=HARD_LIMITS)
+    assert sum(iterations) > with_guess
+    np.testing.assert_allclose(guessed.trajectory.q, unguessed.trajectory.q, atol=1e-9)
+    np.testing.assert_allclose(guessed.trajectory.qdd, unguessed.trajectory.qdd, atol=1e-6)
+
+
+def test_the_rows_values_from_the_differenced_jerk_rows_equal_the_rows_products(qpmp):
+    qp = qpmp.plan(HARD_GOAL[4]).limited_qp
+    U = np.random.default_rng(3).normal(size=(qp.rows.shape[1], 4))
+    direct = (qp.white_rows @ U).T
+    np.testing.assert_allclose(qp.white_values(U), direct, rtol=1e-11, atol=1e-11 * np.abs(direct).max())
+
+
+def test_a_neighbourhood_adds_rows_beside_the_violated_ones_and_gives_the_same_answer():
+    plain = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    wide = QPMP(DEMO, neighbourhood=2).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    np.testing.assert_allclose(wide.trajectory.q, plain.trajectory.q, atol=1e-8)
+    assert wide.rows[0].size > plain.rows[0].size
+    assert np.all(np.diff(wide.rows[0]) > 0)  # sorted, each row once

@@ -138,7 +138,7 @@ def test_the_command_line_prints_one_line_and_no_traceback(tmp_path):
     result = cli("experiment=fig9", "experiment.test_throws=0", f"hydra.run.dir={tmp_path / 'run'}")
     assert result.returncode == 1
     assert result.stderr.strip().splitlines() == [
-        "bad config: experiment.test_throws=0: must be >= 1 (every epoch, 0 included, plays the test set)"]
+        "bad config: experiment.test_throws=0: must be >= 1 (every epoch, 0 included, plays the evaluation set)"]
     assert not (tmp_path / "run").exists()
 
 

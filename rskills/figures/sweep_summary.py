@@ -1,5 +1,7 @@
 """A sweep's runs at a glance: ``python -m rskills.figures.sweep_summary results/runs/fig9/sweep`` writes
-``summary.csv`` in the sweep directory, one row per job: λ, seed, status, final test rates, trials, wall time.
+``summary.csv`` in the sweep directory, one row per job: λ, seed, state source, evaluation set, status, the last
+epoch's rates (on the test set, or a validation run's on the validation set), the final set's rates, trials, wall
+time; and prints the mean ± std over seeds of the last epoch's and the final set's success per state source and λ.
 
 A job's status comes from its run directory's ``status`` file (:mod:`rskills.logs.status`):
 
@@ -43,6 +45,8 @@ FINISHED, INTERRUPTED, FAILED, MISSING = "finished", "interrupted", "failed", "m
 STATUSES = (FINISHED, INTERRUPTED, FAILED, MISSING)
 RATES = ("test_success_rate", "test_return_rate", "test_hit_rate")
 """The final epoch's rates listed (``/epoch`` of a striker run)."""
+FINAL_RATES = ("final_success_rate", "final_return_rate", "final_hit_rate")
+"""The final set's rates listed (``/final``; NaN for a run that played none)."""
 FILENAME = "summary.csv"
 
 
@@ -56,12 +60,18 @@ class RunSummary:
         The job's directory name (its overrides), or for a missing job its swept overrides.
     lam, seed : float, int or None
         ``learner.lam`` and ``seed`` (None if unknown).
+    state_source, evaluation : str or None
+        ``experiment.state_source`` and ``experiment.evaluation`` (None if the config has none).
     status : str
         ``finished``, ``interrupted``, ``failed`` or ``missing`` (module docstring).
     epochs : int
         The last epoch logged (-1: none).
     test_success_rate, test_return_rate, test_hit_rate : float
-        That epoch's rates (NaN if none).
+        That epoch's rates (NaN if none): on the evaluation set.
+    final_success_rate, final_return_rate, final_hit_rate : float
+        The final policy's rates on the final set (NaN if it played none).
+    test_throws, final_throws : int
+        Throws of the evaluation set per epoch, and of the final set (0: none).
     trials : int
         Trials logged (``/trials``).
     wall_time_s : float
@@ -76,10 +86,17 @@ class RunSummary:
     lam: float | None
     seed: int | None
     status: str
+    state_source: str | None = None
+    evaluation: str | None = None
     epochs: int = -1
     test_success_rate: float = math.nan
     test_return_rate: float = math.nan
     test_hit_rate: float = math.nan
+    final_success_rate: float = math.nan
+    final_return_rate: float = math.nan
+    final_hit_rate: float = math.nan
+    test_throws: int = 0
+    final_throws: int = 0
     trials: int = 0
     wall_time_s: float = math.nan
     reason: str = ""
@@ -152,6 +169,7 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
             reader = LogReader(run_dir / "log.mcap")
             epochs = [r.values for r in reader.read("/epoch")] if "/epoch" in reader.topics() else []
             trials = len(reader.read("/trials")) if "/trials" in reader.topics() else 0
+            final = reader.read("/final")[-1].values if "/final" in reader.topics() else {}
     except (FileNotFoundError, LogError):
         if line is None:
             return None
@@ -160,15 +178,21 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
         config = (yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
         status = _status(line, finished_by_log=False)
         return RunSummary(job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
-                          status=status, reason="" if status == FINISHED else line), config
+                          state_source=_lookup(config, "experiment.state_source"),
+                          evaluation=_lookup(config, "experiment.evaluation"), status=status,
+                          reason="" if status == FINISHED else line), config
     config, metadata = reader.config(), reader.metadata()
     closed = metadata.get("run_end", {}).get("status") == "complete"
     status = _status(line, (run_dir / "done").exists() or (closed and not (run_dir / "checkpoint.npz").exists()))
     last = epochs[-1] if epochs else {}
     return RunSummary(
         job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
-        status=status, epochs=int(last.get("epoch", -1)),
-        **{rate: float(last.get(rate, math.nan)) for rate in RATES}, trials=trials,
+        status=status, state_source=_lookup(config, "experiment.state_source"),
+        evaluation=_lookup(config, "experiment.evaluation"), epochs=int(last.get("epoch", -1)),
+        **{rate: float(last.get(rate, math.nan)) for rate in RATES},
+        **{rate: float(final.get(rate, math.nan)) for rate in FINAL_RATES},
+        test_throws=int(_lookup(config, "experiment.test_throws") or 0), final_throws=int(final.get("final_throws", 0)),
+        trials=trials,
         wall_time_s=_wall_time(metadata) if status == FINISHED else math.nan,
         reason="" if status == FINISHED else (line or "")), config
 
@@ -211,7 +235,9 @@ def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
             finished.append(reader)
         else:
             status = run.status if run is not None else INTERRUPTED
-            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed} ({status})")
+            source = _lookup(reader.config(), "experiment.state_source")
+            others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed}"
+                          + (f" experiment.state_source={source}" if source is not None else "") + f" ({status})")
     for sweep_dir in sorted({reader.path.parent.parent for reader in readers}):
         others += [f"{row.job} (missing)" for row in summarize(sweep_dir) if row.status == MISSING]
     return finished, others
@@ -221,12 +247,69 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m rskills.figures.sweep_summary", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("sweep_dir", type=Path, help="a sweep directory, e.g. results/runs/fig9/sweep")
+    parser.add_argument("--epochs", type=lambda text: [int(e) for e in text.split(",")], default=[],
+                        help="also print the success at these epochs (e.g. 0,5,10,15,20,25), mean ± std over seeds")
     args = parser.parse_args(argv)
     rows = summarize(args.sweep_dir)
     path = write_csv(rows, args.sweep_dir / FILENAME)
     counts = {status: sum(row.status == status for row in rows) for status in STATUSES}
     print(f"wrote {path}: " + ", ".join(f"{n} {status}" for status, n in counts.items()))
+    for line in grouped(rows):
+        print(line)
+    if args.epochs:
+        for line in per_epoch(args.sweep_dir, args.epochs):
+            print(line)
     return 0
+
+
+def per_epoch(sweep_dir: Path, epochs: Sequence[int]) -> list[str]:
+    """Per state source and λ, over the finished runs: the evaluation set's success at ``epochs``, mean ± std over
+    seeds, as the rows of a Markdown table."""
+    groups: dict[tuple, list[dict[int, float]]] = {}
+    for run_dir in sorted(Path(sweep_dir).iterdir()):
+        read = _read(run_dir) if run_dir.is_dir() else None
+        if read is None or read[0].status != FINISHED:
+            continue
+        row, _ = read
+        reader = LogReader(run_dir / "log.mcap")
+        rates = {int(m.values["epoch"]): m.values["test_success_rate"] for m in reader.read("/epoch")}
+        groups.setdefault((str(row.state_source), row.lam), []).append(rates)
+    lines = ["| state | λ | runs | " + " | ".join(f"epoch {e}" for e in epochs) + " |",
+             "|---|---|---|" + "---|" * len(epochs)]
+    for (source, lam), runs in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1] or 0)):
+        cells = [_mean_std([r[e] for r in runs]) if all(e in r for r in runs) else "–" for e in epochs]
+        lines.append(f"| {source} | {lam:g} | {len(runs)} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def grouped(rows: Sequence[RunSummary]) -> list[str]:
+    """Per state source and λ, over the finished runs: the last epoch's success (on the evaluation set) and the
+    final set's, mean ± std over seeds, and their difference against its binomial standard error (the two sets'
+    sampling noise, independent sets of the same policies), as lines of text."""
+    groups: dict[tuple, list[RunSummary]] = {}
+    for row in rows:
+        if row.status == FINISHED:
+            groups.setdefault((str(row.state_source), str(row.evaluation), row.lam), []).append(row)
+    lines = []
+    for (source, evaluation, lam), runs in sorted(groups.items(), key=lambda item: (item[0][:2], item[0][2] or 0)):
+        last = [r.test_success_rate for r in runs]
+        final = [r.final_success_rate for r in runs if math.isfinite(r.final_success_rate)]
+        line = (f"{source} λ={lam}: {evaluation} success at epoch {runs[0].epochs} {_mean_std(last)} "
+                f"(runs {min(last):.2f}–{max(last):.2f}, seeds {sorted(r.seed for r in runs)})")
+        if final and len(final) == len(runs):
+            line += f"; final set {_mean_std(final)} (runs {min(final):.2f}–{max(final):.2f})"
+            noise = sum(r.test_success_rate * (1 - r.test_success_rate) / max(r.test_throws, 1)
+                        + r.final_success_rate * (1 - r.final_success_rate) / r.final_throws for r in runs)
+            difference = (sum(final) - sum(last)) / len(runs)
+            line += f"; final − last epoch {difference:+.3f} (binomial s.e. {math.sqrt(noise) / len(runs):.3f})"
+        lines.append(line)
+    return lines
+
+
+def _mean_std(values: Sequence[float]) -> str:
+    mean = sum(values) / len(values)
+    std = math.sqrt(sum((v - mean) ** 2 for v in values) / len(values))
+    return f"{mean:.3f} ± {std:.3f}"
 
 
 if __name__ == "__main__":

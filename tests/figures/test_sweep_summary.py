@@ -1,5 +1,6 @@
-"""The sweep summary's status column comes from each run's status file (finished, interrupted, failed), and a job
-the sweep asked for without a run is missing."""
+"""The sweep summary: the status column from each run's status file (finished, interrupted, failed), a job the
+sweep asked for without a run is missing; and the lines per state source and λ, last epoch against the final set
+with the binomial noise."""
 
 import csv
 import math
@@ -7,7 +8,7 @@ import math
 import yaml
 
 from rskills.figures import sweep_summary
-from rskills.figures.sweep_summary import FAILED, FINISHED, INTERRUPTED, MISSING, summarize
+from rskills.figures.sweep_summary import FAILED, FINISHED, INTERRUPTED, MISSING, RunSummary, grouped, summarize
 from rskills.logs import Recorder, Trial
 from rskills.logs import status as run_status
 
@@ -61,3 +62,21 @@ def test_a_run_without_a_status_file_is_judged_by_its_log(tmp_path):
     make_run(tmp_path, 0.1, 0, None)  # closed as complete, no checkpoint
     make_run(tmp_path, 0.1, 1, None, close=False)
     assert {row.seed: row.status for row in summarize(tmp_path)} == {0: FINISHED, 1: INTERRUPTED}
+
+
+def summary(seed, source, test, final, status=FINISHED):
+    return RunSummary(job=f"s{seed}", lam=1.0, seed=seed, status=status, state_source=source, evaluation="test",
+                      epochs=25, test_success_rate=test, final_success_rate=final, test_throws=50, final_throws=200)
+
+
+def test_the_final_set_is_set_beside_the_last_epoch_with_its_binomial_standard_error():
+    rows = [summary(0, "ekf", 0.8, 0.9), summary(1, "ekf", 0.9, 0.9), summary(2, "ekf", 0.1, 0.1, INTERRUPTED),
+            summary(0, "launch", 0.5, 0.5)]
+    ekf, launch = grouped(rows)
+    assert ekf.startswith("ekf λ=1.0: test success at epoch 25 0.850 ± 0.050") and "seeds [0, 1]" in ekf
+    noise = math.sqrt(0.8 * 0.2 / 50 + 0.9 * 0.1 / 200 + 0.9 * 0.1 / 50 + 0.9 * 0.1 / 200) / 2
+    assert f"final − last epoch +0.050 (binomial s.e. {noise:.3f})" in ekf
+    assert launch.startswith("launch λ=1.0") and "final set 0.500 ± 0.000" in launch
+    no_final = summary(0, "ekf", 0.8, math.nan)
+    assert "final" not in grouped([no_final])[0]
+    assert grouped([]) == []

@@ -31,16 +31,28 @@ def reference_at(reference: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.n
     never uses the extrapolation: it samples its swing within the swing's span and brakes after it
     (:func:`rskills.sim.blocks.swing_at`, :func:`rskills.sim.blocks.follow_through`).
     """
-    after = np.clip(t - reference.t[-1], 0.0, None)[:, None]
-    inside = np.clip(t, reference.t[0], reference.t[-1])
-
-    def interp(values: np.ndarray) -> np.ndarray:
-        return np.stack([np.interp(inside, reference.t, column) for column in values.T], axis=1)
-
-    g = interp(reference.q) + after * reference.qd[-1]
-    gd = interp(reference.qd)
-    gdd = np.where(after > 0, 0.0, interp(reference.qdd))
+    after, inside = _extrapolated(reference, t)
+    g = _interp(reference, inside, reference.q) + after * reference.qd[-1]
+    gd = _interp(reference, inside, reference.qd)
+    gdd = np.where(after > 0, 0.0, _interp(reference, inside, reference.qdd))
     return g, gd, gdd
+
+
+def position_at(reference: Trajectory, t: np.ndarray) -> np.ndarray:
+    """Reference position at times ``t``, (len(t), D): :func:`reference_at`'s first output, without computing the
+    other two (for callers that only compare positions)."""
+    after, inside = _extrapolated(reference, t)
+    return _interp(reference, inside, reference.q) + after * reference.qd[-1]
+
+
+def _extrapolated(reference: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Time past the reference's end (len(t), 1) [s] and ``t`` clipped to its span (len(t),)."""
+    return np.clip(t - reference.t[-1], 0.0, None)[:, None], np.clip(t, reference.t[0], reference.t[-1])
+
+
+def _interp(reference: Trajectory, inside: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """Linear interpolation of ``values`` (T, D) sampled at ``reference.t`` at the times ``inside``, (len, D)."""
+    return np.stack([np.interp(inside, reference.t, column) for column in values.T], axis=1)
 
 
 def track(

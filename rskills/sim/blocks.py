@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rskills.primitives.tracking import reference_at
+from rskills.primitives.tracking import position_at, reference_at
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim.robots import BIOROB
 from rskills.sim.spec import RobotSpec
@@ -28,14 +28,23 @@ def block_ends(start: int, stop: int, substeps: int) -> np.ndarray:
     if stop <= start:
         return np.empty(0, dtype=int)
     first = (start // substeps + 1) * substeps
-    return np.unique(np.concatenate([np.arange(first, stop, substeps), [stop]])).astype(int)
+    return np.append(np.arange(first, stop, substeps, dtype=int), stop)  # all < stop: sorted, no repeats
 
 
 def swing_at(swing: Trajectory, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The swing's reference at times ``s`` [s] from its start, clipped to ``[0, swing.duration]``: q, q̇, q̈ each
     (len(s), dofs). Linear interpolation (:func:`rskills.primitives.reference_at`, never past the end)."""
-    t = np.clip(s, 0.0, swing.duration) + swing.t[0]
-    return reference_at(swing, np.minimum(t, swing.t[-1]))  # within the samples: nothing extrapolated
+    return reference_at(swing, _swing_times(swing, s))
+
+
+def swing_position_at(swing: Trajectory, s: np.ndarray) -> np.ndarray:
+    """:func:`swing_at`'s q alone, (len(s), dofs) (:func:`rskills.primitives.tracking.position_at`)."""
+    return position_at(swing, _swing_times(swing, s))
+
+
+def _swing_times(swing: Trajectory, s: np.ndarray) -> np.ndarray:
+    """The swing's own times of ``s`` [s] from its start, clipped to its samples (nothing extrapolated)."""
+    return np.minimum(np.clip(s, 0.0, swing.duration) + swing.t[0], swing.t[-1])
 
 
 def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = BIOROB
@@ -74,10 +83,13 @@ def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timest
     q, q̇, q̈ each (K, dofs)."""
     starts = np.concatenate([[start_step], ends[:-1]])
     s = ((starts + ends) / 2 - start_step) * timestep
-    q, qd, qdd = swing_at(swing, s)
     after = s > swing.duration
-    if after.any():
-        fq, fqd, fqdd = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration, FOLLOW_THROUGH_TAU,
-                                       robot)
-        q[after], qd[after], qdd[after] = fq, fqd, fqdd
+    if not after.any():
+        return swing_at(swing, s)
+    q, qd, qdd = (np.empty((len(s), swing.dofs)) for _ in range(3))
+    during = ~after
+    if during.any():  # each sample is interpolated on its own: only the swing's blocks need it
+        q[during], qd[during], qdd[during] = swing_at(swing, s[during])
+    q[after], qd[after], qdd[after] = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration,
+                                                     FOLLOW_THROUGH_TAU, robot)
     return q, qd, qdd

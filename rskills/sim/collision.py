@@ -18,9 +18,10 @@ import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim.blocks import swing_at
+from rskills.sim.blocks import swing_position_at
 from rskills.sim.index import WorldIndex
 from rskills.sim.robots import BIOROB
+from rskills.sim.simulator import as_slice
 from rskills.sim.spec import RobotSpec
 
 INTERVAL = 0.005
@@ -77,6 +78,7 @@ class CollisionChecker:
         self.margin = float(margin)
         self._data = mujoco.MjData(model)
         self._qadr = ix.qadr
+        self._qsl = as_slice(ix.qadr)
         ix.park_ball(self._data)
         self._arm = np.zeros(model.ngeom, dtype=bool)
         self._arm[arm_ids] = True
@@ -88,6 +90,11 @@ class CollisionChecker:
         d.qpos[self._qadr] = q
         mujoco.mj_kinematics(m, d)
         mujoco.mj_collision(m, d)
+        return self._arm_contacts()
+
+    def _arm_contacts(self) -> list[tuple[str, str, float]]:
+        """Arm contacts ``(geom1, geom2, distance)`` among the scratch data's current contacts."""
+        m, d = self.model, self._data
         n = d.ncon
         if not n:  # (iterating over even an empty d.contact costs ~60 µs: use its arrays)
             return []
@@ -121,10 +128,18 @@ class CollisionChecker:
         if not interval > 0:
             raise ValueError(f"interval must be positive, got {interval}")
         s = np.unique(np.concatenate([np.arange(0.0, swing.duration, interval), [swing.duration]]))
-        q = swing_at(swing, s)[0]
+        q = swing_position_at(swing, s)
         out: list[SwingCollision] = []
+        # pose() inlined: this loop runs ~100 poses before every trial, and a pose costs ~2 µs in MuJoCo
+        m, d, qpos = self.model, self._data, self._data.qpos[self._qsl]
+        kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
         for k in range(len(s)):
-            hits = self.pose(q[k])
+            qpos[:] = q[k]
+            kinematics(m, d)
+            collision(m, d)
+            if not d.ncon:
+                continue
+            hits = self._arm_contacts()
             out += [SwingCollision(float(s[k]), g1, g2, dist) for g1, g2, dist in hits]
             if hits and first_only:
                 break

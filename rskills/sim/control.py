@@ -28,7 +28,7 @@ import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
-from rskills.sim.blocks import block_ends, swing_at, swing_reference
+from rskills.sim.blocks import block_ends, swing_position_at, swing_reference
 from rskills.sim.simulator import Simulator, as_slice
 from rskills.sim.swing_check import SwingRefused, check_swing
 
@@ -105,21 +105,30 @@ class Execution:
 
     Attributes
     ----------
-    executed : Trajectory
-        Measured joints at the ends of the control blocks during the swing, times from the swing's start [s]
-        (accelerations by finite differences); None if fewer than two blocks ran.
+    t : (K,) array
+        Times from the swing's start [s] of the control blocks' ends during the swing.
     reference : (K, dofs) array
         The swing's reference position at those times [rad].
     error : TrackingError
         Tracking error and torque clipping.
     log : BlockLog
-        Everything sampled during the swing.
+        Everything sampled during the swing (its first K blocks are those at ``t``).
     """
 
-    executed: Trajectory | None
+    t: np.ndarray
     reference: np.ndarray
     error: TrackingError
     log: BlockLog
+
+    @property
+    def executed(self) -> Trajectory | None:
+        """Measured joints at ``t`` (accelerations by finite differences); None if fewer than two blocks ran.
+        Built on demand: a trial needs only the error."""
+        k = len(self.t)
+        if k < 2:
+            return None
+        qd = self.log.qd[:k]
+        return Trajectory(self.t, self.log.q[:k], qd, np.gradient(qd, self.t, axis=0))
 
 
 class ArmController:
@@ -194,7 +203,9 @@ class ArmController:
         n = len(q)
         if n == 0:
             return np.empty((0, self.dofs))
-        keep = np.unique(np.concatenate([np.arange(0, n, self.feedforward_stride), [n - 1]]))
+        keep = np.arange(0, n, self.feedforward_stride)
+        if keep[-1] != n - 1:
+            keep = np.append(keep, n - 1)
         tau = self.inverse_dynamics(q[keep], qd[keep], qdd[keep])
         if len(keep) == n:
             return tau
@@ -303,18 +314,13 @@ class ArmController:
         """Tracking error of the blocks of ``log`` that lie within the swing started at ``start_step``."""
         h = self.sim.timestep
         s = (log.step - start_step) * h
-        inside = s <= swing.duration + 1e-9
-        s, q, qd = s[inside], log.q[inside], log.qd[inside]
-        ref = swing_at(swing, s)[0]
+        k = int(np.count_nonzero(s <= swing.duration + 1e-9))  # a prefix: the steps increase
+        s, q = s[:k], log.q[:k]
+        ref = swing_position_at(swing, s)
         err = np.abs(q - ref)
-        clipped = np.abs(log.torque[inside]) > self._effort
-        n = max(len(s), 1)
-        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if len(s) else np.zeros(self.dofs),
-                              err.max(axis=0) if len(s) else np.zeros(self.dofs),
+        clipped = np.abs(log.torque[:k]) > self._effort
+        n = max(k, 1)
+        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if k else np.zeros(self.dofs),
+                              err.max(axis=0) if k else np.zeros(self.dofs),
                               float(np.any(clipped, axis=1).sum() / n), clipped.sum(axis=0) / n)
-        if len(s) >= 2:
-            qdd = np.gradient(qd, s, axis=0)
-            executed = Trajectory(s, q, qd, qdd)
-        else:
-            executed = None
-        return Execution(executed, ref, error, log)
+        return Execution(s, ref, error, log)

@@ -86,6 +86,8 @@ def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timest
     after = s > swing.duration
     if not after.any():
         return swing_at(swing, s)
+    if after.all():
+        return follow_through(swing.q[-1], swing.qd[-1], s - swing.duration, FOLLOW_THROUGH_TAU, robot)
     q, qd, qdd = (np.empty((len(s), swing.dofs)) for _ in range(3))
     during = ~after
     if during.any():  # each sample is interpolated on its own: only the swing's blocks need it

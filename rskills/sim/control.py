@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from functools import partial
 
 import mujoco
 import numpy as np
@@ -40,6 +41,8 @@ SUBSTEPS = 3
 """Physics steps per control block (1/600 s at the 1/1800 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
 FEEDFORWARD_STRIDE = 4
 """Control blocks between two inverse-dynamics evaluations (linear interpolation in between)."""
+_PLAIN_ADVANCE = Simulator.advance
+"""``Simulator.advance`` as defined (a subclass's or a wrapper's own is called instead of ``mj_step``)."""
 _STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
 """``mj_getState`` signature of the state the controller logs: qpos then qvel."""
 
@@ -257,7 +260,9 @@ class ArmController:
         spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
         get(m, d, states[0], spec)
         stopped = had_contacts = False
-        advance, contacts = sim.advance, watch is not None
+        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
+        advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
+        contacts = watch is not None
         k = 0
         for k in range(k_total):
             bias_col[:] = bias[k]

@@ -237,7 +237,8 @@ class Simulator:
 
     def advance(self, n: int) -> None:
         """``n`` physics steps with the controls as they are (``mujoco.mj_step``); every stepping goes through here
-        (:class:`rskills.skill.composer.EnvironmentSimulator` steps a dm_env environment instead)."""
+        (:class:`rskills.skill.composer.EnvironmentSimulator` steps a dm_env environment instead), but for the
+        controller's block loop, which calls ``mj_step`` itself unless a subclass overrides this."""
         mujoco.mj_step(self.model, self.data, n)
 
     def servo(self, kp: np.ndarray, kd: np.ndarray) -> None:

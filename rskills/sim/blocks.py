@@ -76,12 +76,14 @@ def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = 
     return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
 
 
-def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timestep: float, robot: RobotSpec
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timestep: float, robot: RobotSpec,
+                    first_start: int | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The reference at the midpoints of the blocks ending at ``ends`` (K,), the swing starting at ``start_step``:
     the swing (:func:`swing_at`), then after its end :func:`follow_through` (τ = :data:`FOLLOW_THROUGH_TAU`);
-    q, q̇, q̈ each (K, dofs)."""
-    starts = np.concatenate([[start_step], ends[:-1]])
+    q, q̇, q̈ each (K, dofs). The first block starts at step ``first_start`` (default ``start_step``: blocks
+    from the swing's start; the follow-through's blocks start at the swing's end)."""
+    first = start_step if first_start is None else first_start
+    starts = np.concatenate([[first], ends[:-1]])
     s = ((starts + ends) / 2 - start_step) * timestep
     after = s > swing.duration
     if not after.any():

@@ -289,14 +289,15 @@ class ArmController:
         tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
         return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))
 
-    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray
+    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray, first_start: int | None = None
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``.
+        """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``,
+        the first block at ``first_start`` (default ``start_step``).
 
         After the swing's end the reference is :func:`~rskills.sim.blocks.follow_through` (τ = 0.1 s); the
         feedforward is :meth:`feedforward` along it (:func:`rskills.sim.blocks.swing_reference`).
         """
-        q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot)
+        q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot, first_start)
         return q, qd, self.feedforward(q, qd, qdd)
 
     def execute(self, swing: Trajectory, watch=None, **tolerances) -> Execution:

@@ -118,7 +118,7 @@ class TrialRunner:
         # 4. brake, then hold, until the next bounce
         s_brake = min(s_hit + round(BRAKE_DURATION / h), s_end)
         ends = block_ends(s_hit, s_brake, ctl.substeps)
-        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends), ref.watch)
+        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends, s_hit), ref.watch)
         logs.append(log)
         if not stopped and s_brake < s_end:
             ends = block_ends(s_brake, s_end, idle_substeps)

@@ -40,3 +40,21 @@ def test_logged_state_is_the_simulators_state(sim):
     np.testing.assert_array_equal(log.ball_position[-1], sim.ball_position())
     np.testing.assert_array_equal(log.ball_velocity[-1], sim.ball_velocity())
     assert log.q.shape == (len(ends), 6) and log.ball_position.shape == (len(ends), 3)
+
+
+def test_follow_through_blocks_are_sampled_at_their_own_midpoints(sim):
+    """Blocks that start at the swing's end are referenced after it (the follow-through), not from its start."""
+    from rskills.primitives import Trajectory
+    from rskills.sim.blocks import FOLLOW_THROUGH_TAU, block_ends, follow_through
+
+    t = np.linspace(0.0, 0.5, 501)
+    q = HOME + 0.2 * np.sin(np.pi * t)[:, None]
+    qd = 0.2 * np.pi * np.cos(np.pi * t)[:, None] * np.ones(6)
+    swing = Trajectory(t, q, qd, np.gradient(qd, t, axis=0))
+    h, start, stop = sim.timestep, 7, 7 + 900  # a start off the blocks' grid: the first follow-through block is short
+    ends = block_ends(stop, stop + 30, 3)
+    q_ref, qd_ref, _ = ArmController(sim).swing_reference(swing, start, ends, stop)
+    mid = (np.concatenate([[stop], ends[:-1]]) + ends) / 2
+    expected = follow_through(q[-1], qd[-1], (mid - stop) * h, FOLLOW_THROUGH_TAU)
+    np.testing.assert_allclose(q_ref, expected[0], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(qd_ref, expected[1], rtol=0, atol=1e-12)

@@ -14,7 +14,16 @@ import sys
 import time
 from pathlib import Path
 
-from rskills.bench import anms_bench, dmp_bench, ekf_bench, learning_bench, logging_bench, qpmp_bench, sim_bench
+from rskills.bench import (
+    anms_bench,
+    dmp_bench,
+    ekf_bench,
+    learning_bench,
+    logging_bench,
+    qpmp_bench,
+    sim_bench,
+    trial_bench,
+)
 from rskills.bench.report import table_rows, write_results
 from rskills.logs.provenance import package_versions
 
@@ -30,7 +39,8 @@ REPEATS = {
              "limits_hard": {"goals": 50}, "working_sets": {"goals": 10, "repeats": 3},
              "logging": {"trials": 100, "warmup": 2}, "logging_tt": {"trials": 60, "warmup": 2},
              "crkr": {"repeats": 200, "refit_repeats": 10}, "gp": {"repeats": 3, "baseline_repeats": 1},
-             "anms": {}, "anms_incremental": {}, "ekf": {}, "sim": {"repeats": 20, "composer_repeats": 5}},
+             "anms": {}, "anms_incremental": {}, "ekf": {}, "sim": {"repeats": 20, "composer_repeats": 5},
+             "learning_trial": {"train_throws": 50, "test_throws": 50, "rounds": 3}},
     "quick": {"equality": {"repeats": 20, "piqp_repeats": 2, "cvxopt_repeats": 1},
               "limits": {"repeats": 2, "full_repeats": 1, "cvxopt_repeats": 1},
               "limits_hard": {"goals": 3}, "working_sets": {"goals": 2, "repeats": 1},
@@ -39,7 +49,8 @@ REPEATS = {
               "anms": {"repeats": 1, "naive_sizes": (500, 1000, 2000), "naive_repeats": 1},
               "anms_incremental": {"n": 2000, "repeats": 50, "scratch_repeats": 1},
               "ekf": {"repeats": 200, "baseline_repeats": 200, "warmup": 20, "component_repeats": 200},
-              "sim": {"repeats": 2, "composer_repeats": 1}},
+              "sim": {"repeats": 2, "composer_repeats": 1},
+              "learning_trial": {"train_throws": 3, "test_throws": 3, "rounds": 1}},
 }
 
 
@@ -115,7 +126,9 @@ def run(quick: bool = False) -> dict:
              ("anms", lambda: anms_bench.bench_anms(**repeats["anms"])),
              ("anms_incremental", lambda: anms_bench.bench_incremental_anms(**repeats["anms_incremental"])),
              ("ekf_update", lambda: ekf_bench.bench_ekf_update(**repeats["ekf"])),
-             ("sim_trial", lambda: sim_bench.bench_sim(**repeats["sim"])))
+             ("sim_trial", lambda: sim_bench.bench_sim(**repeats["sim"])),
+             ("learning_trial", lambda: trial_bench.bench_learning_trial("launch", **repeats["learning_trial"])),
+             ("learning_trial_ekf", lambda: trial_bench.bench_learning_trial("ekf", **repeats["learning_trial"])))
     for name, step in steps:
         start = time.perf_counter()
         cases[name] = step()

@@ -2,7 +2,7 @@
 
 A case is a dict with ``title``, ``ours`` (``label``, ``seconds_median``, ``seconds_min``, ...), ``baselines``
 (name → the same, plus ``speedup_median`` = baseline / ours, or ``logging_fraction_of_compute`` when
-``ratio_kind`` is ``"fraction"``) and ``targets`` (``text``, ``baseline`` = the row it belongs to, ``met``).
+``ratio_kind`` is ``"fraction"``, or ``trial_over_floor`` = ours / baseline for a floor that ours cannot beat) and ``targets`` (``text``, ``baseline`` = the row it belongs to, ``met``).
 A case that could not run is ``{"available": False, "reason": ...}``; a case in another shape (e.g. from
 ``dmp_bench``) is listed with its numbers.
 """
@@ -40,6 +40,8 @@ def _time_cell(entry: dict, primary: str = "seconds_median") -> str:
 def _ratio_cell(entry: dict) -> str:
     if entry.get("ratio_kind") == "fraction":
         return f"{100 * entry['logging_fraction_of_compute']:.2g} % (logging / compute)"
+    if "trial_over_floor" in entry:
+        return f"{entry['trial_over_floor']:.3g}× the floor (ours / baseline)"
     if "speedup_median" in entry:
         return f"{entry['speedup_median']:.3g}× (baseline / ours)"
     return "—"

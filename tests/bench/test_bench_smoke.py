@@ -12,7 +12,7 @@ pytestmark = pytest.mark.slow  # the module's fixture runs every benchmark once
 
 TABLE_CASES = ("qpmp_equality", "qpmp_limits", "qpmp_limits_hard",
                "logging_table_tennis", "crkr_add", "gp_fit", "anms", "ekf_update",
-               "sim_trial")
+               "sim_trial", "learning_trial", "learning_trial_ekf")
 """Cases with a speed goal from the issues; the others (hitting_dmp, crkr_add_per_output, anms_incremental, the
 imitation-trial logging rows) are
 reported without one."""
@@ -97,3 +97,18 @@ def test_markdown_lists_cases_of_another_shape():
     markdown = render_markdown(results)
     assert "`seconds_median`: 0.5" in markdown and "`nested.n`: 3" in markdown
     assert "not available: no module" in markdown
+
+
+def test_learning_trial_floor_replays_the_trial_and_the_breakdown_adds_up(quick_run):
+    """The floor's open-loop replay ends where the trial's ball did, every physics step of the trials is replayed,
+    and the breakdown's exclusive times add up to the loop's trial (each moment counted once)."""
+    results, _ = quick_run
+    for name in ("learning_trial", "learning_trial_ekf"):
+        problem = results["cases"][name]["problem"]
+        assert problem["floor_replay_ball_difference_m"] < 1e-9, name
+        assert problem["physics_steps_per_trial"] > 100, name  # an executed trial steps ~1 s at 1800 Hz
+        breakdown = problem["breakdown_ms_per_trial"]
+        assert sum(breakdown.values()) == pytest.approx(problem["loop_trial_ms"], rel=1e-9), name
+        assert (breakdown["state_flight"] > 0) == (name == "learning_trial_ekf"), name
+        floor = results["cases"][name]["baselines"]["floor"]
+        assert floor["trial_over_floor"] == pytest.approx(1 / floor["speedup_median"])

@@ -2,7 +2,8 @@
 
 A case is a dict with ``title``, ``ours`` (``label``, ``seconds_median``, ``seconds_min``, ...), ``baselines``
 (name → the same, plus ``speedup_median`` = baseline / ours, or ``logging_fraction_of_compute`` when
-``ratio_kind`` is ``"fraction"``, or ``trial_over_floor`` = ours / baseline for a floor that ours cannot beat) and ``targets`` (``text``, ``baseline`` = the row it belongs to, ``met``).
+``ratio_kind`` is ``"fraction"``, or ``trial_over_floor`` = ours / baseline for a floor that ours cannot beat) and
+``targets`` (``text``, ``baseline`` = the row it belongs to, ``met``).
 A case that could not run is ``{"available": False, "reason": ...}``; a case in another shape (e.g. from
 ``dmp_bench``) is listed with its numbers.
 """

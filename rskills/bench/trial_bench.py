@@ -2,19 +2,20 @@
 
 A real Fig. 9 run (``experiments.run.run_experiment``, its config composed by Hydra, logging on) plays one epoch of
 exploration and test throws, every 10th trial recorded whole as in the sweep (which also records its last epoch's
-test set: 2 % of its trials more; here the one epoch is not recorded whole, so that the mix is the sweep's). Its trials' simulation, :meth:`rskills.skill.Striker.play` (the
-collision check of the planned swing, the references, the physics, the referee and the trial's records), is timed
-per trial. The floor is the engine alone: the same model stepped for the same number of steps from the same
-initial states by ``mujoco.rollout`` (C, no Python between steps), its actuators replaying each step's control
-open-loop. The PD servo's references are folded into its control (``ctrl + biasprm₀ / gain``, on a copy of the
-model whose ``biasprm₀`` is zero), so that the engine computes the same motion: the largest difference of the
-ball's final position between the trial and its replay is reported as a check.
+test set: 2 % of its trials more; here the one epoch is not recorded whole, so that the mix is the sweep's). Its
+trials' simulation, :meth:`rskills.skill.Striker.play` (the collision check of the planned swing, the references,
+the physics, the referee and the trial's records), is timed per trial.
+
+The floor is the engine alone: the same model stepped for the same number of steps from the same initial states by
+``mujoco.rollout`` (C, no Python between steps), its actuators replaying each step's control open-loop. The PD
+servo's references are folded into its control (``ctrl + biasprm₀ / gain``, on a copy of the model whose
+``biasprm₀`` is zero), so that the engine computes the same motion: the largest difference of the ball's final
+position between the trial and its replay is reported as a check.
 
 Times are process (CPU) times, so that the ratio holds on a loaded machine; the loop and the floor alternate over
-``rounds`` and the ratio is of their medians. A further instrumented run gives the breakdown of a trial (exclusive
-times per category: physics, control, collision check, referee, logging, planning, learner, state source) by
-wrapping the functions that do each (~1,200 clock readings per trial); the wrappers cost a little, reported as
-``instrumentation_overhead``.
+``rounds`` and the ratio is of their medians. The breakdown of a trial (exclusive times per category, see
+:data:`CATEGORIES`) comes from the same runs: each function timed is called a few times per trial, so that reading
+the clock costs little.
 """
 
 from __future__ import annotations
@@ -37,8 +38,8 @@ from rskills.sim.control import ArmController
 from rskills.sim.referee import Referee
 from rskills.sim.simulator import Simulator
 from rskills.sim.trial import TrialRunner
-from rskills.skill.loop import LearningLoop
 from rskills.skill import state
+from rskills.skill.loop import LearningLoop
 from rskills.skill.policy import Policy
 from rskills.skill.state import LaunchState, TrackedState
 from rskills.skill.strike import Striker
@@ -226,11 +227,11 @@ def _replay_difference(model, state, controls, segment) -> float:
 def _floor_seconds(replays) -> float:
     data = {}
     start = time.process_time()
-    for model, state, controls, _ in replays:
+    for model, initial, controls, _ in replays:
         d = data.get(id(model))
         if d is None:
             d = data[id(model)] = mujoco.MjData(model)
-        rollout.rollout(model, d, state, controls)
+        rollout.rollout(model, d, initial, controls)
     return time.process_time() - start
 
 
@@ -273,7 +274,7 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
     total_steps = sum(r[2].shape[1] for r in replays)
     ratio = sim_s / floor_s
     return {
-        "title": f"Learning-loop trial against the engine's floor ({'fig9' if state_source == 'launch' else 'fig9_ekf'})",
+        "title": f"Learning-loop trial against the engine's floor ({overrides[0].split('=')[1]})",
         "problem": {"overrides": overrides, "trials": trials, "rounds": rounds, "clock": "process time",
                     "physics_steps_per_trial": total_steps / trials,
                     "floor_replay_ball_difference_m": drift,

@@ -91,9 +91,8 @@ def swing_reference(swing: Trajectory, start_step: int, ends: np.ndarray, timest
     if after.all():
         return follow_through(swing.q[-1], swing.qd[-1], s - swing.duration, FOLLOW_THROUGH_TAU, robot)
     q, qd, qdd = (np.empty((len(s), swing.dofs)) for _ in range(3))
-    during = ~after
-    if during.any():  # each sample is interpolated on its own: only the swing's blocks need it
-        q[during], qd[during], qdd[during] = swing_at(swing, s[during])
+    during = ~after  # each sample is interpolated on its own: only the swing's blocks need it
+    q[during], qd[during], qdd[during] = swing_at(swing, s[during])
     q[after], qd[after], qdd[after] = follow_through(swing.q[-1], swing.qd[-1], s[after] - swing.duration,
                                                      FOLLOW_THROUGH_TAU, robot)
     return q, qd, qdd

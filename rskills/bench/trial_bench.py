@@ -38,7 +38,7 @@ from rskills.sim.control import ArmController
 from rskills.sim.referee import Referee
 from rskills.sim.simulator import Simulator
 from rskills.sim.trial import TrialRunner
-from rskills.skill import state
+from rskills.skill import state as state_module
 from rskills.skill.loop import LearningLoop
 from rskills.skill.policy import Policy
 from rskills.skill.state import LaunchState, TrackedState
@@ -59,7 +59,7 @@ CATEGORIES = {
     "planning": [(Striker, "plan")],
     "learner": [(Policy, "act"), (Policy, "explore"), (Policy, "learn")],
     "state_source": [(LaunchState, "__call__"), (TrackedState, "__call__")],
-    "state_flight": [(state, "fly_ball")],
+    "state_flight": [(state_module, "fly_ball")],
     "loop": [(LearningLoop, "trial")],
 }
 """Breakdown categories and what each times (exclusive times: a nested call is its own category's). Each is called
@@ -104,8 +104,8 @@ class _Clock:
 
 
 @contextmanager
-def _patched(wrappers: dict[tuple[type, str], object]):
-    """Replace class attributes for the duration (restored after, also on error)."""
+def _patched(wrappers: dict[tuple[object, str], object]):
+    """Replace attributes of classes (or modules) for the duration (restored after, also on error)."""
     saved = {(cls, name): cls.__dict__[name] for cls, name in wrappers}
     try:
         for (cls, name), wrapper in wrappers.items():
@@ -132,9 +132,9 @@ class _Steps:
         def on_reset(sim, *args, **kwargs):
             reset(sim, *args, **kwargs)
             if steps.playing:
-                state = np.empty(mujoco.mj_stateSize(sim.model, FULL_PHYSICS))
-                mujoco.mj_getState(sim.model, sim.data, state, FULL_PHYSICS)
-                steps.segments.append({"sim": sim, "state": state, "key": None, "controls": []})
+                initial = np.empty(mujoco.mj_stateSize(sim.model, FULL_PHYSICS))
+                mujoco.mj_getState(sim.model, sim.data, initial, FULL_PHYSICS)
+                steps.segments.append({"sim": sim, "state": initial, "key": None, "controls": []})
 
         def on_advance(sim, n):
             if steps.playing and steps.segments and steps.segments[-1]["sim"] is sim:
@@ -163,7 +163,8 @@ class _Steps:
         return {(Simulator, "reset"): on_reset, (Simulator, "advance"): on_advance, (Striker, "play"): on_play}
 
     def rollouts(self) -> list[tuple[mujoco.MjModel, np.ndarray, np.ndarray, object]]:
-        """(floor model, initial state (1, nstate), controls (1, steps, nu), the simulator) per stepped segment."""
+        """(floor model, initial state (1, nstate), controls (1, steps, nu), the segment: its simulator and the
+        trial's final ball position) per stepped segment."""
         out = []
         for segment in self.segments:
             if segment["controls"]:
@@ -195,7 +196,10 @@ def _config(state_source: str, train_throws: int, test_throws: int, seed: int):
 
     schema.register()
     launchers.register()
-    experiment = "fig9" if state_source == "launch" else "fig9_ekf"
+    experiments = {"launch": "fig9", "ekf": "fig9_ekf"}
+    if state_source not in experiments:
+        raise ValueError(f"state_source must be one of {list(experiments)}, got {state_source!r}")
+    experiment = experiments[state_source]
     overrides = [f"experiment={experiment}", "experiment.epochs=1", f"experiment.train_throws={train_throws}",
                  f"experiment.test_throws={test_throws}", f"seed={seed}", "logging.progress=false",
                  "experiment.resume=false", "experiment.record_last_epoch=false"]
@@ -217,9 +221,9 @@ def _run(cfg, wrappers: dict) -> float:
         return time.process_time() - start
 
 
-def _replay_difference(model, state, controls, segment) -> float:
+def _replay_difference(model, initial, controls, segment) -> float:
     """Largest difference [m] of the ball's final position between a trial and the floor's replay of it."""
-    final = rollout.rollout(model, mujoco.MjData(model), state, controls)[0][0, -1]
+    final = rollout.rollout(model, mujoco.MjData(model), initial, controls)[0][0, -1]
     ball = 1 + segment["sim"].index.ball_qadr  # the state starts with the time, then qpos
     return float(np.max(np.abs(final[ball:ball + 3] - segment["final_ball"])))
 

@@ -232,3 +232,18 @@ def test_guessing_the_active_rows_changes_daqp_s_path_not_its_answer(monkeypatch
     assert sum(iterations) > with_guess
     np.testing.assert_allclose(guessed.trajectory.q, unguessed.trajectory.q, atol=1e-9)
     np.testing.assert_allclose(guessed.trajectory.qdd, unguessed.trajectory.qdd, atol=1e-6)
+
+
+def test_the_rows_values_from_the_differenced_jerk_rows_equal_the_rows_products(qpmp):
+    qp = qpmp.plan(HARD_GOAL[4]).limited_qp
+    U = np.random.default_rng(3).normal(size=(qp.rows.shape[1], 4))
+    direct = (qp.white_rows @ U).T
+    np.testing.assert_allclose(qp.white_values(U), direct, rtol=1e-11, atol=1e-11 * np.abs(direct).max())
+
+
+def test_a_neighbourhood_adds_rows_beside_the_violated_ones_and_gives_the_same_answer():
+    plain = QPMP(DEMO).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    wide = QPMP(DEMO, neighbourhood=2).generate(*HARD_GOAL, limits=HARD_LIMITS)
+    np.testing.assert_allclose(wide.trajectory.q, plain.trajectory.q, atol=1e-8)
+    assert wide.rows[0].size > plain.rows[0].size
+    assert np.all(np.diff(wide.rows[0]) > 0)  # sorted, each row once

@@ -206,9 +206,13 @@ def _config(state_source: str, train_throws: int, test_throws: int, seed: int):
     GlobalHydra.instance().clear()
     try:
         with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-            return compose("config", overrides=overrides), overrides
+            cfg = compose("config", overrides=overrides)
     finally:
         GlobalHydra.instance().clear()
+    if "final_throws" in cfg.experiment:  # a run's final set (issue 13's protocol) is no trial of the epoch timed
+        cfg.experiment.final_throws = 0
+        overrides.append("experiment.final_throws=0")
+    return cfg, overrides
 
 
 def _run(cfg, wrappers: dict) -> float:

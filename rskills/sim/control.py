@@ -22,13 +22,14 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from functools import partial
 
 import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
 from rskills.sim import world
-from rskills.sim.blocks import block_ends, swing_at, swing_reference
+from rskills.sim.blocks import block_ends, swing_position_at, swing_reference
 from rskills.sim.simulator import Simulator, as_slice
 from rskills.sim.swing_check import SwingRefused, check_swing
 
@@ -40,6 +41,8 @@ SUBSTEPS = 3
 """Physics steps per control block (1/600 s at the 1/1800 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
 FEEDFORWARD_STRIDE = 4
 """Control blocks between two inverse-dynamics evaluations (linear interpolation in between)."""
+_PLAIN_ADVANCE = Simulator.advance
+"""``Simulator.advance`` as defined (a subclass's or a wrapper's own is called instead of ``mj_step``)."""
 _STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
 """``mj_getState`` signature of the state the controller logs: qpos then qvel."""
 
@@ -105,21 +108,30 @@ class Execution:
 
     Attributes
     ----------
-    executed : Trajectory
-        Measured joints at the ends of the control blocks during the swing, times from the swing's start [s]
-        (accelerations by finite differences); None if fewer than two blocks ran.
+    t : (K,) array
+        Times from the swing's start [s] of the control blocks' ends during the swing.
     reference : (K, dofs) array
         The swing's reference position at those times [rad].
     error : TrackingError
         Tracking error and torque clipping.
     log : BlockLog
-        Everything sampled during the swing.
+        Everything sampled during the swing (its first K blocks are those at ``t``).
     """
 
-    executed: Trajectory | None
+    t: np.ndarray
     reference: np.ndarray
     error: TrackingError
     log: BlockLog
+
+    @property
+    def executed(self) -> Trajectory | None:
+        """Measured joints at ``t`` (accelerations by finite differences); None if fewer than two blocks ran.
+        Built on demand: a trial needs only the error."""
+        k = len(self.t)
+        if k < 2:
+            return None
+        qd = self.log.qd[:k]
+        return Trajectory(self.t, self.log.q[:k], qd, np.gradient(qd, self.t, axis=0))
 
 
 class ArmController:
@@ -194,7 +206,9 @@ class ArmController:
         n = len(q)
         if n == 0:
             return np.empty((0, self.dofs))
-        keep = np.unique(np.concatenate([np.arange(0, n, self.feedforward_stride), [n - 1]]))
+        keep = np.arange(0, n, self.feedforward_stride)
+        if keep[-1] != n - 1:
+            keep = np.append(keep, n - 1)
         tau = self.inverse_dynamics(q[keep], qd[keep], qdd[keep])
         if len(keep) == n:
             return tau
@@ -246,7 +260,9 @@ class ArmController:
         spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
         get(m, d, states[0], spec)
         stopped = had_contacts = False
-        advance, contacts = sim.advance, watch is not None
+        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
+        advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
+        contacts = watch is not None
         k = 0
         for k in range(k_total):
             bias_col[:] = bias[k]
@@ -273,14 +289,15 @@ class ArmController:
         tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
         return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))
 
-    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray
+    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray, first_start: int | None = None
                         ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``.
+        """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``,
+        the first block at ``first_start`` (default ``start_step``).
 
         After the swing's end the reference is :func:`~rskills.sim.blocks.follow_through` (τ = 0.1 s); the
         feedforward is :meth:`feedforward` along it (:func:`rskills.sim.blocks.swing_reference`).
         """
-        q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot)
+        q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot, first_start)
         return q, qd, self.feedforward(q, qd, qdd)
 
     def execute(self, swing: Trajectory, watch=None, **tolerances) -> Execution:
@@ -303,18 +320,13 @@ class ArmController:
         """Tracking error of the blocks of ``log`` that lie within the swing started at ``start_step``."""
         h = self.sim.timestep
         s = (log.step - start_step) * h
-        inside = s <= swing.duration + 1e-9
-        s, q, qd = s[inside], log.q[inside], log.qd[inside]
-        ref = swing_at(swing, s)[0]
+        k = int(np.count_nonzero(s <= swing.duration + 1e-9))  # a prefix: the steps increase
+        s, q = s[:k], log.q[:k]
+        ref = swing_position_at(swing, s)
         err = np.abs(q - ref)
-        clipped = np.abs(log.torque[inside]) > self._effort
-        n = max(len(s), 1)
-        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if len(s) else np.zeros(self.dofs),
-                              err.max(axis=0) if len(s) else np.zeros(self.dofs),
+        clipped = np.abs(log.torque[:k]) > self._effort
+        n = max(k, 1)
+        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if k else np.zeros(self.dofs),
+                              err.max(axis=0) if k else np.zeros(self.dofs),
                               float(np.any(clipped, axis=1).sum() / n), clipped.sum(axis=0) / n)
-        if len(s) >= 2:
-            qdd = np.gradient(qd, s, axis=0)
-            executed = Trajectory(s, q, qd, qdd)
-        else:
-            executed = None
-        return Execution(executed, ref, error, log)
+        return Execution(s, ref, error, log)

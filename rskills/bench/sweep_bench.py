@@ -35,6 +35,7 @@ from rskills.figures.sweep_summary import FINISHED, summarize
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO_ROOT / "results" / "bench"
 SMALL_JOB = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
+             "experiment.final_throws=0",
              "logging.progress=false")
 SWEEP = ("learner.lam=0.01,0.1,1.0,2.0", "seed=0,1,2,3,4")
 LAUNCHERS = {

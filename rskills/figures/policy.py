@@ -57,8 +57,7 @@ def final_policy(reader: LogReader):
         raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
     decision_time = exp["decision_time"] if exp["state_source"] == "ekf" else 0.0
     bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time, robot_from_config(config))
-    policy = Policy.crkr(bounds, kernel=exp["kernel"], lam=learner["lam"], variance=learner["variance"],
-                         sparsification=learner["sparsification"], budget=learner["budget"])
+    policy = Policy.from_config(exp, learner, bounds)
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:

@@ -169,16 +169,22 @@ def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAM
     return log_replay.replay(run, save, scene=table_and_net(), trial=trial, **options(run, camera_trials_n, trial))
 
 
+def _count(text: str) -> int:
+    """An argparse type: an integer ≥ 0."""
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(add_help=False)
-    parser.add_argument("--camera-trials", type=int, default=CAMERA_TRIALS)
-    parser.add_argument("--trial", type=int, default=None)
-    args, rest = parser.parse_known_args(sys.argv[1:] if argv is None else argv)
-    if args.trial is not None:
-        rest += ["--trial", str(args.trial)]
+    extra = argparse.ArgumentParser(add_help=False)
+    extra.add_argument("--camera-trials", type=_count, default=CAMERA_TRIALS, metavar="N",
+                       help="the last N recorded trials get the camera stream (default %(default)s)")
     try:
-        return log_replay.main(rest, table_and_net(), lambda run: options(run, args.camera_trials, args.trial),
-                               prog="python -m rskills.figures replay [--camera-trials N]")
+        return log_replay.main(argv, table_and_net(),
+                               lambda args: options(args.run, args.camera_trials, args.trial),
+                               prog="python -m rskills.figures replay", parents=[extra])
     except RenderError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

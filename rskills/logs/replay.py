@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import rerun as rr
@@ -116,11 +116,13 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     return save
 
 
-def main(argv: list[str] | None = None, scene: dict | None = None, options: Callable[[str], dict] | None = None,
-         prog: str = "python -m rskills.logs.replay") -> int:
-    """Command-line entry point (``scene``: see :func:`replay`); ``options(run)`` gives :func:`replay` its ``arm``
-    and ``extra`` (a caller that knows the run's MJCF: ``python -m rskills.figures replay``)."""
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0])
+def main(argv: list[str] | None = None, scene: dict | None = None,
+         options: Callable[[argparse.Namespace], dict] | None = None, prog: str = "python -m rskills.logs.replay",
+         parents: Sequence[argparse.ArgumentParser] = ()) -> int:
+    """Command-line entry point (``scene``: see :func:`replay`); ``options(args)`` gives :func:`replay` its ``arm``
+    and ``extra`` from the parsed arguments, among them those of ``parents`` (a caller that knows the run's MJCF:
+    ``python -m rskills.figures replay``)."""
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.splitlines()[0], parents=list(parents))
     parser.add_argument("run", help="run directory (holding log.mcap) or .mcap file")
     parser.add_argument("--save", nargs="?", const="", default=None, metavar="OUT.rrd",
                         help=f"write a .rrd file instead of sending to a viewer (default: the run's {REPLAY_NAME}; "
@@ -138,7 +140,7 @@ def main(argv: list[str] | None = None, scene: dict | None = None, options: Call
     if save is None and not viewer.has_display() and not viewer.listening(args.addr):
         save = save_path(args.run)
         print(f"no display here (DISPLAY and WAYLAND_DISPLAY are unset), so no viewer window: writing {save} instead")
-    more = options(args.run) if options is not None else {}
+    more = options(args) if options is not None else {}
     try:
         out = replay(args.run, save, args.addr, scene, trial=args.trial, **more)
     except viewer.ViewerUnavailable as error:

@@ -9,6 +9,8 @@ the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Poli
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 
 from rskills.learning import SEARD, CrKR, SparseCrKR
@@ -68,6 +70,14 @@ class Policy:
         crkr = CrKR(kernels(kernel), lam=lam, variance=variance, bounds=bounds)
         learner = crkr if sparsification == "none" else SparseCrKR(crkr, budget, sparsification)
         return cls(learner, bounds, arrival_window)
+
+    @classmethod
+    def from_config(cls, experiment: Mapping, learner: Mapping, bounds: np.ndarray) -> Policy:
+        """:meth:`crkr` as a run's ``experiment`` and ``learner`` config sections ask (a composed config or the one
+        a log holds; a log from before ``arrival_window`` existed has none)."""
+        return cls.crkr(bounds, kernel=experiment["kernel"], lam=learner["lam"], variance=learner["variance"],
+                        sparsification=learner["sparsification"], budget=learner["budget"],
+                        arrival_window=experiment.get("arrival_window", 0.0))
 
     def bounds_at(self, state, decision_time: float = 0.0) -> np.ndarray:
         """The output bounds (G, 2) for ``state`` decided at ``decision_time`` [s since the launch]."""

@@ -23,6 +23,10 @@ from rskills.learning.sparsification import SCHEMES
 from rskills.logs.recorder import COMPRESSIONS
 from rskills.logs.viewer import DEFAULT_ADDRESS
 from rskills.sim.robots import RobotSpec, get_robot
+from rskills.skill.demonstrations import SELECTIONS
+from rskills.skill.loop import EVALUATIONS, LEARN_FROM
+from rskills.skill.policy import KERNELS, SPARSIFICATIONS
+from rskills.skill.state import GATES, TrackerSettings
 
 
 def choices(name: str, values) -> type[StrEnum]:
@@ -35,23 +39,23 @@ Compression = choices("Compression", COMPRESSIONS)
 """``logging.compression``: MCAP chunk compression (``rskills.logs.Recorder``)."""
 Variance = choices("Variance", VARIANCES)
 """``learner.variance``: CrKR's variance (``rskills.learning.CrKR``)."""
-Sparsification = choices("Sparsification", ("none", *SCHEMES))
+Sparsification = choices("Sparsification", SPARSIFICATIONS)
 """``learner.sparsification``: the subset CrKR regresses on, or none (``rskills.learning.SparseCrKR``)."""
 StudyScheme = choices("StudyScheme", ("full", *SCHEMES))
 """``experiment.schemes`` of the sparsification study: full CrKR or a subset scheme."""
 StudyTask = choices("StudyTask", ("toy1d", "synthetic6d"))
 """``experiment.tasks`` of the sparsification study (``rskills.learning.tasks``)."""
-Gate = choices("Gate", ("chi2", "thesis", "none"))
+Gate = choices("Gate", GATES)
 """The EKF's validation gate by name (``rskills.skill.state.GATES``)."""
 StateSource = choices("StateSource", ("launch", "ekf"))
 """``experiment.state_source`` of the striker (``experiments.striker.SOURCES``)."""
-Kernel = choices("Kernel", ("thesis", "launch"))
+Kernel = choices("Kernel", KERNELS)
 """``experiment.kernel`` of the striker (``rskills.skill.policy.KERNELS``)."""
-DemoSelection = choices("DemoSelection", ("spread", "random"))
+DemoSelection = choices("DemoSelection", SELECTIONS)
 """``experiment.demo_selection`` of the striker (``rskills.skill.demonstrations.SELECTIONS``)."""
-Evaluation = choices("Evaluation", ("test", "validation"))
+Evaluation = choices("Evaluation", EVALUATIONS)
 """``experiment.evaluation`` of the striker: the set played after every epoch (``rskills.skill.loop.EVALUATIONS``)."""
-LearnFrom = choices("LearnFrom", ("successes", "all"))
+LearnFrom = choices("LearnFrom", LEARN_FROM)
 """``experiment.learn_from`` of the striker (``rskills.skill.loop.LEARN_FROM``)."""
 Backend = choices("Backend", ("fast", "composer"))
 """``experiment.backend`` of the striker: its trials on the raw-MuJoCo path or through dm_env (same records)."""
@@ -220,17 +224,19 @@ class TrackerConfig:
     """The ball EKF of Section VIII (docs/reference-values.md §1); the gate and R are chosen per experiment."""
 
     name: TrackerName = TrackerName.ekf
-    rate_hz: float = ranged(120.0, gt=0.0, why="Hz, the model's step rate")
-    process_noise: float = ranged(1e-3, ge=0.0, why="m and m/s per step")
-    max_rejections: int = ranged(4, ge=0)
+    rate_hz: float = ranged(TrackerSettings.rate_hz, gt=0.0, why="Hz, the model's step rate")
+    # The defaults are the library's (rskills.skill.state.TrackerSettings), as conf/tracker/ekf.yaml sets them.
+    process_noise: float = ranged(TrackerSettings.process_noise, ge=0.0, why="m and m/s per step")
+    max_rejections: int = ranged(TrackerSettings.max_rejections, ge=0)
     # Ball–table velocity factors, measured on the simulator (the thesis's code: [0.73, 0.73, -0.92]).
-    restitution: list[float] = ranged([0.92, 0.92, -0.905], ge=-1.0, le=1.0, length=3,
+    restitution: list[float] = ranged(list(TrackerSettings.restitution), ge=-1.0, le=1.0, length=3,
                                       why="ball-table velocity factors x, y, z")
-    bounce_std: float = ranged(0.1, ge=0.0, why="m/s")  # extra velocity noise at a bounce; 0 = the thesis's model
+    # extra velocity noise at a bounce; 0 = the thesis's model
+    bounce_std: float = ranged(TrackerSettings.bounce_std, ge=0.0, why="m/s")
     # The bounce's spin (Magnus lift per m/s at the contact) and duration, fitted with the restitution on the
     # simulator (rskills.sim.calibration.fit_table_bounce); 0 and 0 = the thesis's instantaneous, spinless bounce.
-    spin_lift: float = ranged(0.0, why="1/m")
-    contact_time: float = ranged(0.0, ge=0.0, why="s")
+    spin_lift: float = ranged(TrackerSettings.spin_lift, why="1/m")
+    contact_time: float = ranged(TrackerSettings.contact_time, ge=0.0, why="s")
 
 
 @dataclass

@@ -36,7 +36,7 @@ from rskills.sim import robots
 from rskills.sim.robots import RobotSpec
 from rskills.sim.thrower import THROW_SETS
 from rskills.sim.world import CAMERA_RATE
-from rskills.skill.state import MIN_FRAMES
+from rskills.skill.state import DECISION_SLACK, EARLIEST_DECISION, MIN_FRAMES
 
 KINDS: dict[str, type] = {
     "imitation": schema.ImitationExperiment,
@@ -169,8 +169,8 @@ def check_striker(cfg: DictConfig) -> None:
                           f"must exceed experiment.swing_duration={exp.swing_duration} s (t_hit is bounded to "
                           f"[swing_duration, t_hit_max])")
     if exp.state_source == "ekf":
-        earliest, latest = (MIN_FRAMES - 1) / CAMERA_RATE, exp.t_hit_max - exp.swing_duration
-        if not earliest - 1e-9 <= exp.decision_time < latest:
+        earliest, latest = EARLIEST_DECISION, exp.t_hit_max - exp.swing_duration
+        if not earliest - DECISION_SLACK <= exp.decision_time < latest:
             raise ConfigError("experiment.decision_time", exp.decision_time,
                               f"must be in [{earliest:.4f}, t_hit_max - swing_duration = {latest:g}) s with "
                               f"state_source=ekf: the tracker needs {MIN_FRAMES} frames at {CAMERA_RATE:g} Hz, and "

@@ -39,6 +39,10 @@ GATES = {"chi2": GATE_CHI2, "thesis": GATE_THESIS, "none": np.inf}
 """The tracker's validation gates by name: its χ² gate, the thesis code's 100², or none."""
 MIN_FRAMES = 5
 """Camera frames the tracker needs before it has an estimate (``BallEKF``'s line-fit initialisation)."""
+EARLIEST_DECISION = (MIN_FRAMES - 1) / CAMERA_RATE
+"""The earliest decision time the tracker allows [s after the launch]: :data:`MIN_FRAMES` camera frames in."""
+DECISION_SLACK = 1e-9
+"""How far before :data:`EARLIEST_DECISION` a decision time may round and still be allowed [s]."""
 
 
 @dataclass(frozen=True)
@@ -161,8 +165,8 @@ class TrackedState:
     """
 
     def __init__(self, decision_time: float, seed: np.random.SeedSequence, mocap: MotionCapture, tracker) -> None:
-        earliest = (MIN_FRAMES - 1) / CAMERA_RATE
-        if not decision_time >= earliest - 1e-9:
+        earliest = EARLIEST_DECISION
+        if not decision_time >= earliest - DECISION_SLACK:
             raise ValueError(f"the decision time must be at least {earliest:.4f} s (the tracker needs {MIN_FRAMES} "
                              f"frames at {CAMERA_RATE:g} Hz), got {decision_time}")
         self.decision_time, self.seed, self.mocap, self.tracker = float(decision_time), seed, mocap, tracker

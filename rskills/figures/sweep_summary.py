@@ -143,12 +143,6 @@ def _wall_time(metadata: dict[str, dict[str, str]]) -> float:
     return (end - start).total_seconds()
 
 
-def summarize_run(run_dir: Path) -> RunSummary | None:
-    """The summary of one run directory (None if it holds no readable log)."""
-    read = _read(run_dir)
-    return None if read is None else read[0]
-
-
 def _status(line: str | None, finished_by_log: bool) -> str:
     """A job's status from its status file's ``line`` (None: no file, ``finished_by_log`` decides)."""
     if line is None:
@@ -228,9 +222,11 @@ def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
     A figure drawn from a sweep draws the first and names the second: the readers' unfinished runs, and the
     requested jobs of their sweep directories (``multirun.yaml``) that have no run.
     """
+    sweeps = {sweep: summarize(sweep) for sweep in sorted({reader.path.parent.parent for reader in readers})}
+    runs = {(sweep_dir, row.job): row for sweep_dir, rows in sweeps.items() for row in rows}
     finished, others = [], []
     for reader in readers:
-        run = summarize_run(reader.path.parent)
+        run = runs.get((reader.path.parent.parent, reader.path.parent.name))
         if run is not None and run.status == FINISHED:
             finished.append(reader)
         else:
@@ -238,8 +234,8 @@ def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
             source = _lookup(reader.config(), "experiment.state_source")
             others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed}"
                           + (f" experiment.state_source={source}" if source is not None else "") + f" ({status})")
-    for sweep_dir in sorted({reader.path.parent.parent for reader in readers}):
-        others += [f"{row.job} (missing)" for row in summarize(sweep_dir) if row.status == MISSING]
+    for rows in sweeps.values():
+        others += [f"{row.job} (missing)" for row in rows if row.status == MISSING]
     return finished, others
 
 

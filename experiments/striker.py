@@ -53,6 +53,8 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
                         train_throws=exp.train_throws, test_throws=exp.test_throws, evaluation=exp.evaluation,
                         final_throws=exp.final_throws if exp.evaluation == "test" else 0,
                         learn_from=exp.learn_from, failure_cost=exp.failure_cost,
+                        landing_weight=exp.landing_weight, landing_width=exp.landing_width, lam_final=exp.lam_final,
+                        lengthscale_every=exp.lengthscale_every, lengthscale_samples=exp.lengthscale_samples,
                         demonstrations=exp.demonstrations, demo_selection=exp.demo_selection,
                         demo_pool=exp.demo_pool, record_trials=exp.record_trials,
                         record_last_epoch=exp.record_last_epoch, record_every=exp.record_every, name=exp.name,

@@ -284,6 +284,30 @@ class CrKR:
             self._refactor(g)
         return self
 
+    def retune(self, kernels: Sequence[Kernel] | None = None, lam: float | None = None) -> CrKR:
+        """Replace the kernels (as many as before, same input dimension) and/or λ, and refactor ``K + λC`` of the
+        current samples (O(n³) per kernel). Returns ``self``.
+
+        Raises
+        ------
+        ValueError
+            For a different number of kernels, another input dimension, or a ``lam`` not finite and > 0.
+        """
+        if kernels is not None:
+            kernels = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
+            if len(kernels) != len(self.kernels) or not all(isinstance(k, Kernel) for k in kernels):
+                raise ValueError(f"retune needs {len(self.kernels)} Kernel(s), as the CrKR has, got {len(kernels)}")
+            dims = {getattr(kernel, "input_dim", None) for kernel in kernels} - {None}
+            if dims and dims != {self._d} and self._d is not None:
+                raise ValueError(f"the new kernels' input dimensions {sorted(dims)} differ from the states' {self._d}")
+        lam = self.lam if lam is None else positive("lam", lam)
+        self.kernels, self.lam = (self.kernels if kernels is None else kernels), lam
+        for g in range(len(self.kernels)):
+            self._factors[g] = _PackedCholesky(self.jitter)
+            if self._n:
+                self._refactor(g)
+        return self
+
     def _refactor(self, g: int, jitter: float | None = None) -> None:
         """Factor ``K_g + λC`` of the current data for kernel g from scratch; update its block of L⁻¹Γ."""
         n, factor, columns = self._n, self._factors[g], self._columns(g)

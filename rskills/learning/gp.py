@@ -1,4 +1,5 @@
-"""Gaussian process regression (eq. 3) with marginal-likelihood hyper-parameters (eq. 6–7)."""
+"""Gaussian process regression (eq. 3) with marginal-likelihood hyper-parameters (eq. 6–7), and SE-ARD length-scales
+fitted by marginal likelihood (:func:`fit_lengthscales`)."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from scipy.linalg import LinAlgError, cho_solve, lapack, solve_triangular
 from scipy.optimize import minimize
 
 from rskills.learning._validation import finite_rows, jittered_cholesky, non_negative, positive, uncertainty
-from rskills.learning.kernels import Kernel
+from rskills.learning.kernels import SEARD, Kernel
 
 LOG_BOUNDS = (float(np.log(1e-5)), float(np.log(1e5)))
 """Default bounds of every log hyper-parameter (kernel and noise variance) during optimisation."""
@@ -249,3 +250,33 @@ class GaussianProcess:
     def n_samples(self) -> int:
         """Number of training samples (0 before ``fit``)."""
         return 0 if self._X is None else self._X.shape[0]
+
+
+def fit_lengthscales(kernel: SEARD, X, y, noise_variance: float = 1e-2) -> SEARD:
+    """``kernel`` with its length-scales replaced by those that maximise the log marginal likelihood (eq. 6–7) of a
+    zero-mean GP on ``(X, y)``.
+
+    The GP's signal variance and noise variance are optimised with the length-scales (L-BFGS-B from ``kernel``'s
+    hyper-parameters and ``noise_variance``, no random restarts: :class:`GaussianProcess`); only the length-scales
+    are kept, so the returned kernel has ``kernel``'s signal variance. The GP is zero-mean as CrKR is.
+
+    Parameters
+    ----------
+    kernel : SEARD
+        The starting kernel, (D,) length-scales [input units].
+    X : array_like, shape (n, D)
+        Inputs.
+    y : array_like, shape (n,)
+        Outputs of one dimension.
+    noise_variance : float
+        The starting observation noise variance σ_n² [output units²].
+
+    Returns
+    -------
+    SEARD
+        ``SEARD(kernel.variance, fitted length-scales)``.
+    """
+    if not isinstance(kernel, SEARD):
+        raise TypeError(f"kernel must be a SEARD, got {type(kernel).__name__}")
+    gp = GaussianProcess(kernel, noise_variance=noise_variance, optimize=True, n_restarts=0).fit(X, y)
+    return SEARD(kernel.variance, gp.kernel_.lengthscales)

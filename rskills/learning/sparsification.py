@@ -138,6 +138,13 @@ class SparseCrKR:
             self._inner.append(j)
         return self
 
+    def retune(self, kernels=None, lam: float | None = None) -> SparseCrKR:
+        """The inner CrKR's :meth:`CrKR.retune` (new kernels and/or λ, refactored on the subset). The subset is
+        unchanged: ANMS and the first-N budget choose on states and costs only; the Nguyen-Tuong dictionary keeps
+        its own kernel. Returns ``self``."""
+        self.crkr.retune(kernels, lam)
+        return self
+
     def _store_all(self, S: np.ndarray, Gamma: np.ndarray, costs: np.ndarray) -> None:
         n, m = self._n, S.shape[0]
         if n + m > self._S.shape[0]:

@@ -52,8 +52,10 @@ from rskills.sim.robots import BIOROB
 from rskills.sim.spec import RobotSpec
 from rskills.sim.thrower import THROW_SETS, Thrower, throw_set
 from rskills.skill.demonstrations import demonstrations
+from rskills.skill.landing import landing_cost
 from rskills.skill.policy import Policy
 from rskills.skill.recording import Thinned
+from rskills.skill.schedule import lam_at
 from rskills.skill.state import LaunchState
 from rskills.skill.strike import OUTPUT_DIM, Striker
 
@@ -102,6 +104,17 @@ class LearningLoop:
     failure_cost : float
         The cost given to a failed trial learned from (``learn_from="all"``), in [0, 1]: a miss's eq. 8 cost can
         be low when the ball passed near the paddle; the sample's cost is the larger of the two.
+    landing_weight, landing_width : float
+        A successful trial's cost is eq. 8's plus ``landing_weight`` × :func:`rskills.skill.landing.landing_cost`
+        of its bounce (width ``landing_width`` [m]); 0: eq. 8's alone (the thesis).
+    lam_final : float, optional
+        CrKR's λ in the last training epoch, moved geometrically from the policy's λ in the first
+        (:func:`rskills.skill.schedule.lam_at`); None keeps the policy's λ (the thesis).
+    lengthscale_every : int
+        Refit the kernels' length-scales by marginal likelihood (eq. 6–7, :meth:`Policy.fit_lengthscales`) at the
+        end of the training of every this many epochs; 0: never (the thesis code's fixed kernels).
+    lengthscale_samples : int
+        At most this many of the regressed-on samples are fitted on.
     demonstrations, demo_selection, demo_pool
         See :func:`rskills.skill.demonstrations.demonstrations`.
     record_trials, record_last_epoch, record_every
@@ -117,7 +130,9 @@ class LearningLoop:
     def __init__(self, *, policy: Policy, robot: RobotSpec = BIOROB, state_source=None, striker: Striker | None = None,
                  thrower: Thrower | None = None, rng: np.random.Generator, train_throws: int = 50,
                  test_throws: int = 50, evaluation: str = "test", final_throws: int = 0,
-                 learn_from: str = "successes", failure_cost: float = 1.0, demonstrations: int = 5,
+                 learn_from: str = "successes", failure_cost: float = 1.0, landing_weight: float = 0.0,
+                 landing_width: float = 0.4, lam_final: float | None = None,
+                 lengthscale_every: int = 0, lengthscale_samples: int = 200, demonstrations: int = 5,
                  demo_selection: str = "spread",
                  demo_pool: int = 200, record_trials: int = 0, record_last_epoch: bool = False,
                  record_every: int = 1, swing_duration: float = 0.5, name: str = "striker",
@@ -129,6 +144,14 @@ class LearningLoop:
             raise ValueError(f"evaluation must be one of {list(EVALUATIONS)}, got {evaluation!r}")
         if learn_from not in LEARN_FROM:
             raise ValueError(f"learn_from must be one of {list(LEARN_FROM)}, got {learn_from!r}")
+        if lam_final is not None:
+            lam_at(1, 1, 1.0, lam_final)  # refuses a lam_final that is not finite and > 0
+        if lengthscale_every < 0 or lengthscale_samples < 2:
+            raise ValueError(f"lengthscale_every must be >= 0 (0: never) and lengthscale_samples >= 2, got "
+                             f"{lengthscale_every} and {lengthscale_samples}")
+        if not (landing_weight >= 0 and landing_width > 0):
+            raise ValueError(f"landing_weight must be >= 0 (0: eq. 8's cost alone) and landing_width > 0 m, got "
+                             f"{landing_weight} and {landing_width}")
         if not 0.0 <= failure_cost <= 1.0:
             raise ValueError(f"failure_cost must be in [0, 1] (eq. 8's range), got {failure_cost}")
         for key, n, least, chosen in (("test_throws", test_throws, 1, evaluation),
@@ -139,6 +162,9 @@ class LearningLoop:
         self.policy, self.robot, self.rng = policy, robot, rng
         self.evaluation, self.final_throws = evaluation, final_throws
         self.learn_from, self.failure_cost = learn_from, float(failure_cost)
+        self.landing_weight, self.landing_width = float(landing_weight), float(landing_width)
+        self.lam, self.lam_final = policy.regressor.lam, lam_final
+        self.lengthscale_every, self.lengthscale_samples = lengthscale_every, lengthscale_samples
         self.state_source = state_source if state_source is not None else LaunchState()
         self.striker = striker if striker is not None else Striker(robot, swing_duration)
         self.thrower = thrower if thrower is not None else Thrower()
@@ -177,12 +203,18 @@ class LearningLoop:
             policy.fit(states[:fitted], goals[:fitted], costs[:fitted])
             for s, g, c in zip(states[fitted:], goals[fitted:], costs[fitted:], strict=True):
                 policy.learn(s, g, c)
+            if "lengthscales" in resumed.state:
+                policy.set_lengthscales(resumed.state["lengthscales"])
+            if self.lam_final is not None:
+                policy.set_lam(lam_at(first_epoch - 1, epochs, self.lam, self.lam_final))
         tests = list(zip(*throw_set(self.evaluation, self.test_throws), strict=True))
         schedule = range(first_epoch, epochs + 1)
         for epoch in self.progress(schedule, len(schedule)):
             started = time.perf_counter()
             train, errors = [], []
             if epoch > 0:
+                if self.lam_final is not None:
+                    policy.set_lam(lam_at(epoch, epochs, self.lam, self.lam_final))
                 for _ in range(self.train_throws):
                     decision, goal, outcome, t = self.trial(self.thrower.sample(rng), epoch, epochs, TRAINING,
                                                             recorder)
@@ -196,6 +228,8 @@ class LearningLoop:
                         goals.append(np.asarray(goal, dtype=float))
                         costs.append(cost)
                         recorder.learner_sample(t, state, goal, cost)
+                if self.lengthscale_every and epoch % self.lengthscale_every == 0:
+                    policy.fit_lengthscales(self.lengthscale_samples)
             test = []
             for throw in tests:
                 decision, _, outcome, _ = self.trial(throw, epoch, epochs, TESTING, recorder)
@@ -208,7 +242,10 @@ class LearningLoop:
                      values["test_hit_rate"], values["test_success_rate"], values.get("train_success_rate", "-"),
                      values["samples"])
             if checkpoint is not None:
-                checkpoint.save({"epoch": epoch, "index": self.index, "fitted": fitted, "rng": rng.bit_generator.state},
+                loop_state = {"epoch": epoch, "index": self.index, "fitted": fitted, "rng": rng.bit_generator.state}
+                if self.lengthscale_every:
+                    loop_state["lengthscales"] = policy.lengthscales
+                checkpoint.save(loop_state,
                                 {"states": np.array(states).reshape(-1, STATE_DIM),
                                  "goals": np.array(goals).reshape(-1, OUTPUT_DIM),
                                  "costs": np.array(costs, dtype=float)})
@@ -218,6 +255,9 @@ class LearningLoop:
     def learned_cost(self, outcome) -> float | None:
         """The cost CrKR learns a training trial with, or None if it is not learned from (``learn_from``)."""
         if outcome.success:
+            if self.landing_weight:
+                return float(outcome.cost) + self.landing_weight * landing_cost(outcome.bounce_position,
+                                                                                self.landing_width)
             return float(outcome.cost)
         if self.learn_from == "all" and outcome.executed:
             return max(float(outcome.cost), self.failure_cost)

@@ -4,7 +4,8 @@
 :meth:`Policy.explore` draws γ from CrKR (truncated to the bounds), :meth:`Policy.act` plays the mean clipped to
 the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Policy.learn` adds a sample. With an
 ``arrival_window``, both keep ``t_hit`` within that window of the ball's predicted arrival at the hitting plane
-(:mod:`rskills.skill.arrival`).
+(:mod:`rskills.skill.arrival`). Between epochs the loop may change CrKR's λ (:meth:`Policy.set_lam`) and refit its
+kernels' length-scales by marginal likelihood on the samples it regresses on (:meth:`Policy.fit_lengthscales`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from rskills.learning import SEARD, CrKR, SparseCrKR
+from rskills.learning.gp import fit_lengthscales
 from rskills.learning.kernels import thesis_table_tennis_kernels
 from rskills.learning.sparsification import SCHEMES
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
@@ -105,6 +107,44 @@ class Policy:
         if self.arrival_window > 0:
             return self.learner.sample(state, rng, self.bounds_at(state, decision_time))
         return self.learner.sample(state, rng)
+
+    @property
+    def regressor(self) -> CrKR:
+        """The CrKR that regresses (a sparse learner's inner one)."""
+        return getattr(self.learner, "crkr", self.learner)
+
+    def set_lam(self, lam: float) -> None:
+        """CrKR's λ (refactored on the current samples)."""
+        self.learner.retune(lam=lam)
+
+    @property
+    def lengthscales(self) -> list[list[float]]:
+        """Every kernel's length-scales (one list per kernel, in input units)."""
+        return [[float(v) for v in kernel.lengthscales] for kernel in self.regressor.kernels]
+
+    def set_lengthscales(self, lengthscales) -> None:
+        """Replace every kernel's length-scales (a sequence of (d,) per kernel), keeping its variance."""
+        kernels = [SEARD(kernel.variance, scales) for kernel, scales in zip(self.regressor.kernels, lengthscales,
+                                                                             strict=True)]
+        self.learner.retune(kernels=kernels)
+
+    def fit_lengthscales(self, max_samples: int) -> None:
+        """Refit every kernel's length-scales by marginal likelihood (eq. 6–7, :func:`fit_lengthscales`) on at most
+        ``max_samples`` of the samples CrKR regresses on (evenly spaced in their order), each kernel on its own
+        output (a shared kernel on all of them), its variance kept; then refactor CrKR."""
+        if max_samples < 2:
+            raise ValueError(f"max_samples must be >= 2, got {max_samples}")
+        crkr = self.regressor
+        n = crkr.n_samples
+        if n < 2:
+            return
+        chosen = np.unique(np.linspace(0, n - 1, min(n, max_samples)).round().astype(int))
+        states, outputs = crkr.states[chosen], crkr.outputs[chosen]
+        if crkr.shared:
+            kernels = [fit_lengthscales(crkr.kernels[0], states, outputs)]
+        else:
+            kernels = [fit_lengthscales(kernel, states, outputs[:, g]) for g, kernel in enumerate(crkr.kernels)]
+        self.learner.retune(kernels=kernels)
 
     @property
     def samples(self) -> int:

@@ -116,6 +116,22 @@ def test_adds_equal_a_refit(kernels):
 
 
 @pytest.mark.parametrize("kernels", [SHARED, PER_OUTPUT], ids=["shared", "per-output"])
+def test_retune_equals_a_fresh_fit_with_the_new_kernels_and_lambda(kernels):
+    shorter = ([SEARD(k.variance, k.lengthscales / 2) for k in kernels] if isinstance(kernels, list)
+               else SEARD(kernels.variance, kernels.lengthscales / 2))
+    model = refit(kernels, S[:40], GAMMA[:40], COSTS[:40])
+    model.retune(shorter, lam=0.3)
+    model.add(S[40], GAMMA[40], COSTS[40])  # and it keeps growing from the new factors
+    fresh = CrKR(shorter, lam=0.3).fit(S[:41], GAMMA[:41], COSTS[:41])
+    assert_same_model(model, fresh)
+    assert not np.allclose(model.predict(TEST), refit(kernels, S[:41], GAMMA[:41], COSTS[:41]).predict(TEST))
+    with pytest.raises(ValueError, match="lam"):
+        model.retune(lam=0.0)
+    with pytest.raises(ValueError, match="Kernel"):
+        model.retune([SHARED] * (len(model.kernels) + 1))
+
+
+@pytest.mark.parametrize("kernels", [SHARED, PER_OUTPUT], ids=["shared", "per-output"])
 def test_remove_equals_a_refit_without_the_sample(kernels):
     model = refit(kernels, S, GAMMA, COSTS)
     keep = list(range(60))

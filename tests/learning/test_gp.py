@@ -4,6 +4,7 @@ from scipy.linalg import LinAlgError
 
 from rskills.learning import SE, SEARD, GaussianProcess
 from rskills.learning._validation import jittered_cholesky
+from rskills.learning.gp import fit_lengthscales
 
 RNG = np.random.default_rng(1)
 X = RNG.uniform(-2, 2, (30, 2))
@@ -119,3 +120,21 @@ def test_cholesky_raises_jitter_then_gives_up():
     assert used > 1e-9 and np.allclose(L @ L.T, almost + used * np.eye(5))
     with pytest.raises(LinAlgError, match="not positive definite"):
         jittered_cholesky(-np.eye(3), 1e-10)
+
+
+def test_fitted_lengthscales_raise_the_likelihood_and_find_the_relevant_input():
+    """y depends on x0 only: the fit shortens x0's length-scale, lengthens the others', keeps the variance."""
+    rng = np.random.default_rng(4)
+    x = rng.uniform(-1, 1, (120, 3))
+    y = np.sin(3 * x[:, 0]) + 0.01 * rng.standard_normal(120)
+    start = SEARD(1.5, [4.0, 4.0, 4.0])
+    fitted = fit_lengthscales(start, x, y)
+    assert fitted.variance == start.variance
+    assert fitted.lengthscales[0] < 1.5 < 10 < min(fitted.lengthscales[1:])
+
+    def lml(kernel):
+        return GaussianProcess(kernel, noise_variance=1e-2).fit(x, y).log_marginal_likelihood_value_
+
+    assert lml(fitted) > lml(start) + 100
+    with pytest.raises(TypeError, match="SEARD"):
+        fit_lengthscales(SE(1.0, 1.0), x, y)

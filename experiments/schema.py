@@ -370,8 +370,8 @@ class StrikerExperiment:
     of the final set once; a validation run never does (:data:`rskills.sim.thrower.THROW_SETS`). ``arrival_window``
     > 0 keeps ``t_hit`` within that many seconds of the ball's predicted arrival at the hitting plane
     (:mod:`rskills.skill.arrival`). ``landing_weight`` > 0 adds that many times a landing term (its width ``landing_width``) to a success's cost
-(:mod:`rskills.skill.landing`). ``lam_final`` schedules λ from ``learner.lam`` in the first training epoch to it in the
-last (:func:`rskills.skill.schedule.lam_at`). ``lengthscale_every`` > 0 refits the kernels' length-scales by
+(:mod:`rskills.skill.landing`). ``lam_decay`` schedules λ from ``learner.lam`` in the first training epoch to ``learner.lam``
+× it in the last, geometrically (:func:`rskills.skill.schedule.lam_at`). ``lengthscale_every`` > 0 refits the kernels' length-scales by
 marginal likelihood (eq. 6–7) every that many epochs on at most ``lengthscale_samples`` samples. ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's
     hyper-parameters) or "launch" (one shared kernel, unit variance, length-scales = the launch distribution's
     ranges). ``t_hit_max`` bounds ``t_hit`` [s] from above; the lower bound is ``swing_duration``. ``state_source``
@@ -394,8 +394,8 @@ marginal likelihood (eq. 6–7) every that many epochs on at most ``lengthscale_
     # a success's cost: eq. 8's plus landing_weight x the landing term (rskills.skill.landing); 0: eq. 8's alone
     landing_weight: float = ranged(0.0, ge=0.0, why="0: eq. 8's cost alone")
     landing_width: float = ranged(0.4, gt=0.0, why="m, the landing term's width")
-    # CrKR's lambda in the last training epoch, moved geometrically from learner.lam in the first; unset: fixed
-    lam_final: float | None = ranged(None, gt=0.0, why="a lambda; unset keeps learner.lam in every epoch")
+    # CrKR's lambda in the last training epoch = learner.lam x lam_decay, geometric from learner.lam in the first
+    lam_decay: float | None = ranged(None, gt=0.0, why="a factor on learner.lam; unset keeps it in every epoch")
     lengthscale_every: int = ranged(0, ge=0, why="epochs between marginal-likelihood length-scale fits; 0: never")
     lengthscale_samples: int = ranged(200, ge=2, why="regressed-on samples a length-scale fit uses at most")
     demonstrations: int = ranged(5, ge=1)

@@ -53,7 +53,7 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
                         train_throws=exp.train_throws, test_throws=exp.test_throws, evaluation=exp.evaluation,
                         final_throws=exp.final_throws if exp.evaluation == "test" else 0,
                         learn_from=exp.learn_from, failure_cost=exp.failure_cost,
-                        landing_weight=exp.landing_weight, landing_width=exp.landing_width, lam_final=exp.lam_final,
+                        landing_weight=exp.landing_weight, landing_width=exp.landing_width, lam_decay=exp.lam_decay,
                         lengthscale_every=exp.lengthscale_every, lengthscale_samples=exp.lengthscale_samples,
                         demonstrations=exp.demonstrations, demo_selection=exp.demo_selection,
                         demo_pool=exp.demo_pool, record_trials=exp.record_trials,

@@ -107,9 +107,9 @@ class LearningLoop:
     landing_weight, landing_width : float
         A successful trial's cost is eq. 8's plus ``landing_weight`` × :func:`rskills.skill.landing.landing_cost`
         of its bounce (width ``landing_width`` [m]); 0: eq. 8's alone (the thesis).
-    lam_final : float, optional
-        CrKR's λ in the last training epoch, moved geometrically from the policy's λ in the first
-        (:func:`rskills.skill.schedule.lam_at`); None keeps the policy's λ (the thesis).
+    lam_decay : float, optional
+        CrKR's λ in the last training epoch is the policy's λ times this, moved geometrically from the policy's λ in
+        the first (:func:`rskills.skill.schedule.lam_at`); None keeps the policy's λ (the thesis).
     lengthscale_every : int
         Refit the kernels' length-scales by marginal likelihood (eq. 6–7, :meth:`Policy.fit_lengthscales`) at the
         end of the training of every this many epochs; 0: never (the thesis code's fixed kernels).
@@ -131,7 +131,7 @@ class LearningLoop:
                  thrower: Thrower | None = None, rng: np.random.Generator, train_throws: int = 50,
                  test_throws: int = 50, evaluation: str = "test", final_throws: int = 0,
                  learn_from: str = "successes", failure_cost: float = 1.0, landing_weight: float = 0.0,
-                 landing_width: float = 0.4, lam_final: float | None = None,
+                 landing_width: float = 0.4, lam_decay: float | None = None,
                  lengthscale_every: int = 0, lengthscale_samples: int = 200, demonstrations: int = 5,
                  demo_selection: str = "spread",
                  demo_pool: int = 200, record_trials: int = 0, record_last_epoch: bool = False,
@@ -144,8 +144,8 @@ class LearningLoop:
             raise ValueError(f"evaluation must be one of {list(EVALUATIONS)}, got {evaluation!r}")
         if learn_from not in LEARN_FROM:
             raise ValueError(f"learn_from must be one of {list(LEARN_FROM)}, got {learn_from!r}")
-        if lam_final is not None:
-            lam_at(1, 1, 1.0, lam_final)  # refuses a lam_final that is not finite and > 0
+        if lam_decay is not None:
+            lam_at(1, 1, 1.0, lam_decay)  # refuses a decay that is not finite and > 0
         if lengthscale_every < 0 or lengthscale_samples < 2:
             raise ValueError(f"lengthscale_every must be >= 0 (0: never) and lengthscale_samples >= 2, got "
                              f"{lengthscale_every} and {lengthscale_samples}")
@@ -163,7 +163,7 @@ class LearningLoop:
         self.evaluation, self.final_throws = evaluation, final_throws
         self.learn_from, self.failure_cost = learn_from, float(failure_cost)
         self.landing_weight, self.landing_width = float(landing_weight), float(landing_width)
-        self.lam, self.lam_final = policy.regressor.lam, lam_final
+        self.lam, self.lam_decay = policy.regressor.lam, lam_decay
         self.lengthscale_every, self.lengthscale_samples = lengthscale_every, lengthscale_samples
         self.state_source = state_source if state_source is not None else LaunchState()
         self.striker = striker if striker is not None else Striker(robot, swing_duration)
@@ -205,16 +205,16 @@ class LearningLoop:
                 policy.learn(s, g, c)
             if "lengthscales" in resumed.state:
                 policy.set_lengthscales(resumed.state["lengthscales"])
-            if self.lam_final is not None:
-                policy.set_lam(lam_at(first_epoch - 1, epochs, self.lam, self.lam_final))
+            if self.lam_decay is not None:
+                policy.set_lam(lam_at(first_epoch - 1, epochs, self.lam, self.lam_decay))
         tests = list(zip(*throw_set(self.evaluation, self.test_throws), strict=True))
         schedule = range(first_epoch, epochs + 1)
         for epoch in self.progress(schedule, len(schedule)):
             started = time.perf_counter()
             train, errors = [], []
             if epoch > 0:
-                if self.lam_final is not None:
-                    policy.set_lam(lam_at(epoch, epochs, self.lam, self.lam_final))
+                if self.lam_decay is not None:
+                    policy.set_lam(lam_at(epoch, epochs, self.lam, self.lam_decay))
                 for _ in range(self.train_throws):
                     decision, goal, outcome, t = self.trial(self.thrower.sample(rng), epoch, epochs, TRAINING,
                                                             recorder)

@@ -71,7 +71,7 @@ def test_a_run_interrupted_after_an_epoch_resumes_to_the_same_log(tmp_path, monk
 @pytest.mark.slow
 def test_a_run_with_a_lam_schedule_and_fitted_lengthscales_resumes_to_the_same_log(tmp_path, monkeypatch,
                                                                                    uninterrupted):
-    options = (*TINY, "experiment.lam_final=0.3", "experiment.lengthscale_every=1")
+    options = (*TINY, "experiment.lam_decay=0.3", "experiment.lengthscale_every=1")
     whole = content(run(tmp_path / "whole", *options))
     with monkeypatch.context() as m:
         interrupt_after(m, 1)

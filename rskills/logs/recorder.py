@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any, Literal, Self
 
 import numpy as np
-import rerun as rr
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
@@ -130,6 +129,8 @@ class Recorder:
     # ----------------------------------------------------------------- rerun
     def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
                      address: str, scene: dict | None, view: dict) -> None:
+        import rerun as rr  # here, not at the top: a run without Rerun does not pay its import
+
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":

@@ -18,8 +18,6 @@ import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-import rerun as rr
-
 from . import viewer
 from .reader import LogReader
 from .rerun_view import ArmSolids, RerunView, TrialClock
@@ -94,6 +92,8 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     log = LogReader(resolve_log(mcap_path))
     if trial is not None and trial not in {r.index for r in log.trials()}:
         raise ValueError(f"{log.path}: no trial {trial} in /trials")
+    import rerun as rr  # here, not at the top: importing this module (a run's live view does) does not import it
+
     rec = rr.RecordingStream("rskills", recording_id=f"{log.experiment}-seed{log.seed}")
     if save is not None:
         save = Path(save)

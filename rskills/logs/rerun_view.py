@@ -40,12 +40,13 @@ records when the trial ends (e.g. to render its camera frames).
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from types import ModuleType
+from typing import TYPE_CHECKING
 
 import numpy as np
-import rerun as rr
-import rerun.blueprint as rrb
 
 from .messages import (
     Arrays,
@@ -59,6 +60,28 @@ from .messages import (
     Trajectory,
     Trial,
 )
+
+
+class _Deferred:
+    """Module ``name``, imported at its first attribute access.
+
+    Importing ``rerun`` takes about half a second, and reading or writing a log without Rerun (every ``LogReader``,
+    a ``Recorder`` with ``rerun="off"``) needs none of it, so this module imports it only when it logs or builds a
+    blueprint."""
+
+    def __init__(self, name: str):
+        self._name = name
+
+    def __getattr__(self, attr: str):
+        module: ModuleType = importlib.import_module(self._name)
+        return getattr(module, attr)
+
+
+if TYPE_CHECKING:
+    import rerun as rr
+    import rerun.blueprint as rrb
+else:
+    rr, rrb = _Deferred("rerun"), _Deferred("rerun.blueprint")
 
 DERIVATIVES = (("angle", "q", "rad"), ("velocity", "qd", "rad/s"), ("acceleration", "qdd", "rad/s²"))
 COLORS = {"arm": (120, 120, 140), "ball_truth": (40, 200, 40), "measurement": (230, 150, 30),

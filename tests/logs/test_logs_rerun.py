@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from rerun.chunk import RrdReader
@@ -80,3 +85,18 @@ def test_live_falls_back_to_off_when_viewer_cannot_spawn(tmp_path, monkeypatch):
         rec.metrics("/eval", rmse=1.0)
     assert rec.rrd_path is None and not list(tmp_path.glob("*.rrd"))  # no Rerun output, the MCAP log whole
     assert [r.values["rmse"] for r in LogReader(tmp_path / "log.mcap").read("/eval")] == [1.0]
+
+
+def test_a_log_written_and_read_without_rerun_does_not_import_it(tmp_path):
+    """Rerun is imported when a view logs (about half a second), not by ``rskills.logs`` or a replay's options."""
+    code = ("import sys; import rskills.logs, rskills.logs.replay, rskills.figures.replay; "
+            "from rskills.logs import LogReader, Recorder; from rskills.logs.rerun_view import child; "
+            f"path = {str(tmp_path / 'log.mcap')!r}; "
+            "rec = Recorder(path, experiment='unit', config={}, seed=0); rec.metrics('/eval', rmse=1.0); rec.close(); "
+            "assert LogReader(path).metrics('/eval'); print('rerun' in sys.modules); "
+            "child('world', 'a b'); print('rerun' in sys.modules)")
+    root = Path(__file__).resolve().parents[2]
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=root, timeout=120,
+                            env={**os.environ, "PYTHONPATH": str(root), "MUJOCO_GL": "egl"})
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.split() == ["False", "True"]

@@ -88,6 +88,7 @@ def live_view(rerun: str, resolved: dict) -> dict | None:
     options = view_options(resolved)
     if rerun != "live":
         options.pop("on_trial", None)
+        options.pop("on_close", None)
     return options
 
 

@@ -29,7 +29,7 @@ import rskills.logs.replay as log_replay
 from rskills.figures.scene import Camera, RenderError, Scene, trial_frames
 from rskills.figures.trials import RecordedTrial, from_records, pick_trial, recorded_indices, recorded_trial
 from rskills.logs import LogReader, Record, Trial
-from rskills.logs.rerun_view import RerunView, Solids, TrialHook
+from rskills.logs.rerun_view import RerunView, Solids
 from rskills.sim import world
 
 CAMERA_FPS = 30.0
@@ -109,37 +109,50 @@ def camera_stream(scene: Scene, trials: list[int], size: tuple[int, int] = CAMER
     return extra
 
 
-def live_camera(scene: Scene, size: tuple[int, int] = CAMERA_SIZE, fps: float = CAMERA_FPS) -> TrialHook:
+class LiveCamera:
     """``on_trial`` for a live :class:`~rskills.logs.rerun_view.RerunView`: renders each recorded trial (one with
-    an executed swing) into ``camera/mujoco`` when it ends. Where MuJoCo cannot render (no EGL), it warns once and
-    the run goes on without the camera: the view is optional, the log is what matters."""
-    failed: list[RenderError] = []
+    an executed swing) into ``camera/mujoco`` when it ends, all with one :class:`Camera` (a MuJoCo GL renderer),
+    made at the first recorded trial and freed by :meth:`close` (the view's ``on_close``, at the run's end). Where
+    MuJoCo cannot render (no EGL), it warns once and the run goes on without the camera: the view is optional, the
+    log is what matters."""
 
-    def on_trial(view: RerunView, trial: Trial, records: dict[str, Record]) -> None:
+    def __init__(self, scene: Scene, size: tuple[int, int] = CAMERA_SIZE, fps: float = CAMERA_FPS) -> None:
+        self.scene, self.size, self.fps = scene, size, fps
+        self.camera: Camera | None = None
+        self.failed = False
+
+    def __call__(self, view: RerunView, trial: Trial, records: dict[str, Record]) -> None:
         try:
             recorded = from_records(trial, records)
         except LookupError:  # not recorded, or no swing executed
             return
-        if failed:
+        if self.failed:
             return
         try:
-            with Camera(scene, *size, shadows=False) as camera:
-                log_camera(view, scene, camera, recorded, fps)
+            if self.camera is None:
+                self.camera = Camera(self.scene, *self.size, shadows=False)
+            log_camera(view, self.scene, self.camera, recorded, self.fps)
         except RenderError as error:
-            failed.append(error)
+            self.failed = True
+            self.close()
             warnings.warn(f"the live view goes on without its camera: {error}", RuntimeWarning, stacklevel=2)
 
-    return on_trial
+    def close(self) -> None:
+        """Free the renderer, if one was made."""
+        camera, self.camera = self.camera, None
+        if camera is not None:
+            camera.close()
 
 
 def view_options(config: dict) -> dict:
-    """``arm`` and ``on_trial`` of a live view of the run with the resolved ``config`` (its robot's MJCF); none if
-    the run is not of the simulated arm."""
+    """``arm``, ``on_trial`` and ``on_close`` of a live view of the run with the resolved ``config`` (its robot's
+    MJCF): the arm's solids and a :class:`LiveCamera`; none if the run is not of the simulated arm."""
     try:
         scene = Scene.from_config(config)
     except ValueError:
         return {}
-    return {"arm": arm_solids(scene), "on_trial": live_camera(scene)}
+    camera = LiveCamera(scene)
+    return {"arm": arm_solids(scene), "on_trial": camera, "on_close": camera.close}
 
 
 def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS, trial: int | None = None) -> dict:

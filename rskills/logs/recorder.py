@@ -87,8 +87,8 @@ class Recorder:
     scene : dict, optional
         Static boxes the Rerun view draws (:class:`~rskills.logs.rerun_view.RerunView`).
     view : dict, optional
-        Further options of the Rerun view (``arm``, ``on_trial``: what the caller can draw that the logs cannot,
-        e.g. :func:`rskills.figures.replay.view_options`).
+        Further options of the Rerun view (``arm``, ``on_trial``, ``on_close``: what the caller can draw that the logs
+        cannot, e.g. :func:`rskills.figures.replay.view_options`).
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
     compression : {"lz4", "zstd", "none"}
@@ -337,9 +337,12 @@ class Recorder:
         finally:
             self._file.close()
             if self._rr is not None:
-                self._view.send_blueprint()
-                self._rr.flush()
-                self._rr.disconnect()
+                try:
+                    self._view.send_blueprint()
+                    self._rr.flush()
+                    self._rr.disconnect()
+                finally:
+                    self._view.close()
 
     def __enter__(self) -> Self:
         return self

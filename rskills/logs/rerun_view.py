@@ -34,8 +34,9 @@ its throw, beside the 3D view and the camera of that trial (:meth:`RerunView.blu
 
 What the logs cannot draw by themselves is given by the caller (this layer knows no MJCF): ``arm`` turns executed
 joints into solids (:class:`Solids`, logged at ``world/<topic>/solids/<kind>``), :meth:`RerunView.log_images`
-adds an image stream (e.g. a rendered camera) beside the 3D view, and ``on_trial`` is called live with each trial's
-records when the trial ends (e.g. to render its camera frames).
+adds an image stream (e.g. a rendered camera) beside the 3D view, ``on_trial`` is called live with each trial's
+records when the trial ends (e.g. to render its camera frames), and ``on_close`` when the run ends
+(:meth:`RerunView.close`).
 """
 
 from __future__ import annotations
@@ -233,15 +234,19 @@ class RerunView:
         Draws the arm as solids from each executed 6-DOF trajectory (thinned to :data:`SOLID_RATE`).
     on_trial : TrialHook, optional
         Called when a trial announced by :meth:`begin_trial` ends (live).
+    on_close : callable, optional
+        ``on_close()``, called by :meth:`close` when the run ends (e.g. to free the renderer ``on_trial`` keeps).
     """
 
     def __init__(self, recording: rr.RecordingStream, scene: dict | None = None, clock: TrialClock | None = None,
-                 arm: ArmSolids | None = None, on_trial: TrialHook | None = None) -> None:
+                 arm: ArmSolids | None = None, on_trial: TrialHook | None = None,
+                 on_close: Callable[[], None] | None = None) -> None:
         self.recording = recording
         self.scene = dict(scene or {})
         self.clock = clock
         self.arm = arm
         self.on_trial = on_trial
+        self.on_close = on_close
         self.current: dict[str, Record] = {}  # the live trial's records, by topic
         self.trial_timelines: set[int] = set()  # trials with records on their own timeline
         self.trajectory_bases: list[str] = []
@@ -295,6 +300,12 @@ class RerunView:
             columns += [rr.TimeColumn("trial", sequence=np.full(len(t), trial[0], dtype=np.int64)),
                         rr.TimeColumn(self._own(trial[0]), duration=time - trial[1] + t)]
         return columns
+
+    def close(self) -> None:
+        """The run has ended: call ``on_close`` (once; nothing is logged after)."""
+        on_close, self.on_close = self.on_close, None
+        if on_close is not None:
+            on_close()
 
     # ----------------------------------------------------------------- records
     def log(self, record: Record) -> bool:

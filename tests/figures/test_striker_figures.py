@@ -129,12 +129,25 @@ def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkey
     from paths import run
     from rerun.chunk import RrdReader
 
+    import rskills.figures.replay as figure_replay
     from rskills.figures.trials import recorded_indices
     from rskills.logs import viewer
     from rskills.logs.rerun_view import trial_timeline
 
+    made, closed = [], []
+
+    class CountedCamera(Camera):  # the live view's renderer: one per run, freed at its end
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            made.append(self)
+
+        def close(self):
+            closed.append(self)
+            super().close()
+
     streamed = tmp_path / "live.rrd"
     monkeypatch.setattr(viewer, "spawn", lambda rec, address: rec.save(streamed))
+    monkeypatch.setattr(figure_replay, "Camera", CountedCamera)
     reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=0", "experiment.test_throws=3",
                  "logging.progress=false", "logging.rerun=live")
     chunks = list(RrdReader(streamed).stream())
@@ -142,4 +155,5 @@ def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkey
     assert recorded
     assert set(own_timelines(chunks, "/world/trial/executed/solids/capsule")) == recorded
     assert set(own_timelines(chunks, "/camera/mujoco")) == recorded  # each recorded trial's camera, live
+    assert len(recorded) > 1 and len(made) == 1 and closed == made
     assert set(own_timelines(chunks, "/trajectories/trial/planned/hit/angle")) == recorded

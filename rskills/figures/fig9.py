@@ -25,25 +25,19 @@ PANELS = (("success", "test success rate (on the table, moving away)"),
 SOURCE_NAMES = {"launch": "launch state (exact, t = 0)", "ekf": "EKF estimate at the decision time"}
 
 
-def state_source(reader: LogReader) -> str:
+def state_source(config: dict) -> str:
     """The run's ``experiment.state_source`` (logs from before it existed decided on the launch state)."""
-    return reader.config()["experiment"].get("state_source", "launch")
-
-
-def final_rates(reader: LogReader) -> dict:
-    """The run's ``/final`` record's values (empty for a run that played no final set)."""
-    records = [m.values for m in reader.read("/final")] if "/final" in reader.topics() else []
-    return records[-1] if records else {}
+    return config["experiment"].get("state_source", "launch")
 
 
 def draw(readers: list[LogReader]) -> Figure:
-    readers, excluded = left_out(readers)
+    finished, excluded = left_out(readers)
     runs: dict[tuple[str, float], list] = defaultdict(list)
     finals: dict[tuple[str, float], list] = defaultdict(list)
-    for reader in readers:
-        key = (state_source(reader), reader.config()["learner"]["lam"])
-        runs[key].append([m.values for m in reader.read("/epoch")])
-        finals[key].append(final_rates(reader))
+    for run in finished:
+        key = (state_source(run.config), run.config["learner"]["lam"])
+        runs[key].append(run.epochs)
+        finals[key].append(run.final)
     sources = [s for s in SOURCE_NAMES if any(key[0] == s for key in runs)] or ["launch"]
     height = 4.5 * len(sources)
     fig, axes = plt.subplots(len(sources), 3, figsize=(16, height), sharey=True, squeeze=False)
@@ -59,7 +53,7 @@ def draw(readers: list[LogReader]) -> Figure:
         row[0].set_ylabel("fraction of the 50 test throws")
         row[0].legend(frameon=False, fontsize=8, loc="lower right")
     fig.suptitle("Fig. 9 — learning to return thrown balls: CrKR + QPMP in the simulator (mean ± std over seeds"
-                 f" of the {len(readers)} finished runs; F: the final policy on the 200-throw final set)")
+                 f" of the {len(finished)} finished runs; F: the final policy on the 200-throw final set)")
     fig.tight_layout()
     if excluded:
         fig.subplots_adjust(bottom=1.2 / height)  # room for the note's lines below the x labels

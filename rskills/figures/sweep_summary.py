@@ -32,7 +32,7 @@ import math
 import sys
 import warnings
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -102,6 +102,27 @@ class RunSummary:
     reason: str = ""
 
 
+@dataclass(frozen=True)
+class Run:
+    """One run directory, its log read once: its summary, its resolved config, and the values of its records.
+
+    Attributes
+    ----------
+    summary : RunSummary
+    config : dict
+        The resolved config (the log's; ``config.yaml``'s for a run that stopped before its log was readable).
+    epochs : list of dict
+        The values of each ``/epoch`` record, in order (empty if none).
+    final : dict
+        The values of the last ``/final`` record (empty for a run that played no final set).
+    """
+
+    summary: RunSummary
+    config: dict[str, Any]
+    epochs: list[dict[str, Any]] = field(default_factory=list)
+    final: dict[str, Any] = field(default_factory=dict)
+
+
 def _scalar(text: str) -> Any:
     try:
         return yaml.safe_load(text)
@@ -152,9 +173,8 @@ def _status(line: str | None, finished_by_log: bool) -> str:
     return FAILED if line.startswith(run_status.FAILED) else INTERRUPTED
 
 
-def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
-    """The summary of one run directory and its resolved config (None if it holds neither a readable log nor a
-    status file)."""
+def _read(run_dir: Path) -> Run | None:
+    """One run directory, its log read once (None if it holds neither a readable log nor a status file)."""
     run_dir = Path(run_dir)
     line = run_status.read(run_dir)
     try:
@@ -163,7 +183,8 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
             reader = LogReader(run_dir / "log.mcap")
             epochs = [r.values for r in reader.read("/epoch")] if "/epoch" in reader.topics() else []
             trials = len(reader.read("/trials")) if "/trials" in reader.topics() else 0
-            final = reader.read("/final")[-1].values if "/final" in reader.topics() else {}
+            finals = reader.read("/final") if "/final" in reader.topics() else []
+            final = finals[-1].values if finals else {}
     except (FileNotFoundError, LogError):
         if line is None:
             return None
@@ -171,15 +192,15 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
         path = run_dir / "config.yaml"
         config = (yaml.safe_load(path.read_text()) or {}) if path.is_file() else {}
         status = _status(line, finished_by_log=False)
-        return RunSummary(job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
-                          state_source=_lookup(config, "experiment.state_source"),
-                          evaluation=_lookup(config, "experiment.evaluation"), status=status,
-                          reason="" if status == FINISHED else line), config
+        return Run(RunSummary(job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
+                              state_source=_lookup(config, "experiment.state_source"),
+                              evaluation=_lookup(config, "experiment.evaluation"), status=status,
+                              reason="" if status == FINISHED else line), config)
     config, metadata = reader.config(), reader.metadata()
     closed = metadata.get("run_end", {}).get("status") == "complete"
     status = _status(line, (run_dir / "done").exists() or (closed and not (run_dir / "checkpoint.npz").exists()))
     last = epochs[-1] if epochs else {}
-    return RunSummary(
+    summary = RunSummary(
         job=run_dir.name, lam=_lookup(config, "learner.lam"), seed=_lookup(config, "seed"),
         status=status, state_source=_lookup(config, "experiment.state_source"),
         evaluation=_lookup(config, "experiment.evaluation"), epochs=int(last.get("epoch", -1)),
@@ -188,20 +209,28 @@ def _read(run_dir: Path) -> tuple[RunSummary, dict[str, Any]] | None:
         test_throws=int(_lookup(config, "experiment.test_throws") or 0), final_throws=int(final.get("final_throws", 0)),
         trials=trials,
         wall_time_s=_wall_time(metadata) if status == FINISHED else math.nan,
-        reason="" if status == FINISHED else (line or "")), config
+        reason="" if status == FINISHED else (line or ""))
+    return Run(summary, config, epochs, final)
+
+
+def read_sweep(sweep_dir: Path) -> tuple[list[Run], list[RunSummary]]:
+    """The runs of the sweep in ``sweep_dir`` (each log read once), and the requested jobs without one
+    (``missing``)."""
+    sweep_dir = Path(sweep_dir)
+    found = [_read(d) for d in sorted(sweep_dir.iterdir()) if d.is_dir()] if sweep_dir.is_dir() else []
+    runs = [run for run in found if run is not None]
+    missing = []
+    for job in requested_jobs(sweep_dir) or []:
+        if not any(all(_lookup(run.config, k) == v for k, v in job.items()) for run in runs):
+            name = " ".join(f"{k}={v}" for k, v in job.items())
+            missing.append(RunSummary(job=name, lam=job.get("learner.lam"), seed=job.get("seed"), status=MISSING))
+    return runs, missing
 
 
 def summarize(sweep_dir: Path) -> list[RunSummary]:
     """Every job of the sweep in ``sweep_dir``: its runs, then the requested jobs without one (``missing``)."""
-    sweep_dir = Path(sweep_dir)
-    found = [_read(d) for d in sorted(sweep_dir.iterdir()) if d.is_dir()] if sweep_dir.is_dir() else []
-    runs = [read for read in found if read is not None]
-    missing = []
-    for job in requested_jobs(sweep_dir) or []:
-        if not any(all(_lookup(config, k) == v for k, v in job.items()) for _, config in runs):
-            name = " ".join(f"{k}={v}" for k, v in job.items())
-            missing.append(RunSummary(job=name, lam=job.get("learner.lam"), seed=job.get("seed"), status=MISSING))
-    return [run for run, _ in runs] + missing
+    runs, missing = read_sweep(sweep_dir)
+    return [run.summary for run in runs] + missing
 
 
 def write_csv(rows: Iterable[RunSummary], path: Path) -> Path:
@@ -216,26 +245,27 @@ def write_csv(rows: Iterable[RunSummary], path: Path) -> Path:
     return path
 
 
-def left_out(readers: Sequence[LogReader]) -> tuple[list[LogReader], list[str]]:
-    """The readers of finished runs, and the names of the sweep's jobs that are not among them.
+def left_out(readers: Sequence[LogReader]) -> tuple[list[Run], list[str]]:
+    """The finished runs among the readers', read once (:class:`Run`, in the readers' order), and the names of the
+    sweep's jobs that are not among them.
 
     A figure drawn from a sweep draws the first and names the second: the readers' unfinished runs, and the
     requested jobs of their sweep directories (``multirun.yaml``) that have no run.
     """
-    sweeps = {sweep: summarize(sweep) for sweep in sorted({reader.path.parent.parent for reader in readers})}
-    runs = {(sweep_dir, row.job): row for sweep_dir, rows in sweeps.items() for row in rows}
+    sweeps = {sweep: read_sweep(sweep) for sweep in sorted({reader.path.parent.parent for reader in readers})}
+    runs = {(sweep_dir, run.summary.job): run for sweep_dir, (found, _) in sweeps.items() for run in found}
     finished, others = [], []
     for reader in readers:
         run = runs.get((reader.path.parent.parent, reader.path.parent.name))
-        if run is not None and run.status == FINISHED:
-            finished.append(reader)
+        if run is not None and run.summary.status == FINISHED:
+            finished.append(run)
         else:
-            status = run.status if run is not None else INTERRUPTED
+            status = run.summary.status if run is not None else INTERRUPTED
             source = _lookup(reader.config(), "experiment.state_source")
             others.append(f"learner.lam={_lookup(reader.config(), 'learner.lam')} seed={reader.seed}"
                           + (f" experiment.state_source={source}" if source is not None else "") + f" ({status})")
-    for rows in sweeps.values():
-        others += [f"{row.job} (missing)" for row in rows if row.status == MISSING]
+    for _, missing in sweeps.values():
+        others += [f"{row.job} (missing)" for row in missing]
     return finished, others
 
 
@@ -262,14 +292,10 @@ def per_epoch(sweep_dir: Path, epochs: Sequence[int]) -> list[str]:
     """Per state source and λ, over the finished runs: the evaluation set's success at ``epochs``, mean ± std over
     seeds, as the rows of a Markdown table."""
     groups: dict[tuple, list[dict[int, float]]] = {}
-    for run_dir in sorted(Path(sweep_dir).iterdir()):
-        read = _read(run_dir) if run_dir.is_dir() else None
-        if read is None or read[0].status != FINISHED:
-            continue
-        row, _ = read
-        reader = LogReader(run_dir / "log.mcap")
-        rates = {int(m.values["epoch"]): m.values["test_success_rate"] for m in reader.read("/epoch")}
-        groups.setdefault((str(row.state_source), row.lam), []).append(rates)
+    for run in read_sweep(sweep_dir)[0]:
+        if run.summary.status == FINISHED:
+            rates = {int(values["epoch"]): values["test_success_rate"] for values in run.epochs}
+            groups.setdefault((str(run.summary.state_source), run.summary.lam), []).append(rates)
     lines = ["| state | λ | runs | " + " | ".join(f"epoch {e}" for e in epochs) + " |",
              "|---|---|---|" + "---|" * len(epochs)]
     for (source, lam), runs in sorted(groups.items(), key=lambda item: (item[0][0], item[0][1] or 0)):

@@ -80,3 +80,12 @@ def test_the_final_set_is_set_beside_the_last_epoch_with_its_binomial_standard_e
     no_final = summary(0, "ekf", 0.8, math.nan)
     assert "final" not in grouped([no_final])[0]
     assert grouped([]) == []
+
+
+def test_the_success_per_epoch_is_read_from_the_finished_runs_logs(tmp_path):
+    make_run(tmp_path, 0.1, 0, run_status.COMPLETE)
+    make_run(tmp_path, 0.1, 1, run_status.COMPLETE)
+    make_run(tmp_path, 0.1, 2, "interrupted: SIGTERM")  # not among the runs of the table
+    head, rule, row = sweep_summary.per_epoch(tmp_path, [0, 1])
+    assert head == "| state | λ | runs | epoch 0 | epoch 1 |" and rule == "|---|---|---|---|---|"
+    assert row == "| None | 0.1 | 2 | – | 0.500 ± 0.000 |"  # no run logged epoch 0

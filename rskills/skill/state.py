@@ -20,7 +20,7 @@ from functools import partial
 
 import numpy as np
 
-from rskills.perception import GATE_CHI2, GATE_THESIS, BallEKF, MotionCapture, Table
+from rskills.perception import GATE_CHI2, GATE_THESIS, BallEKF, MotionCapture, RigidTransform, Table
 from rskills.sim.flight import fly_ball
 from rskills.sim.simulator import Simulator
 from rskills.sim.world import (
@@ -104,6 +104,14 @@ def tracker_factory(tracker: TrackerSettings, gate: str, noise: float):
                    bounce_std=tracker.bounce_std, dt=1.0 / tracker.rate_hz)
 
 
+def world_state(state: np.ndarray, robot_to_world: RigidTransform = ROBOT_TO_WORLD) -> np.ndarray:
+    """Ball states ``[p, v]`` (6,) or (K, 6) [m, m/s] from the robot frame (the tracker's) to the world frame: each
+    position moved by ``robot_to_world``, each velocity rotated by it. NaN rows stay NaN."""
+    state = np.asarray(state, dtype=float)
+    return np.concatenate([robot_to_world.apply(state[..., :3]), state[..., 3:] @ robot_to_world.rotation.T],
+                          axis=-1)
+
+
 @dataclass(frozen=True)
 class Decision:
     """The state a policy decides on.
@@ -183,6 +191,4 @@ class TrackedState:
         truth = np.concatenate([positions[-1], velocities[-1]])
         if not ekf.has_estimate:
             return Decision(np.full(6, np.nan), truth, float(times[-1]))
-        robot = ekf.state
-        state = np.concatenate([ROBOT_TO_WORLD.apply(robot[None, :3])[0], ROBOT_TO_WORLD.rotation @ robot[3:]])
-        return Decision(state, truth, float(times[-1]))
+        return Decision(world_state(ekf.state), truth, float(times[-1]))

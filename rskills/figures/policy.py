@@ -26,7 +26,7 @@ from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.skill.policy import Policy
-from rskills.skill.strike import output_bounds
+from rskills.skill.strike import T_HIT, output_bounds
 
 SWEPT = ((0, "launch x [m]"), (3, "launch ẋ [m/s]"), (5, "launch ż [m/s]"))
 """Launch-state dimensions swept, one panel column each."""
@@ -93,9 +93,9 @@ def policy_sweep(learner, bounds: np.ndarray, scene: Scene, dim: int, n: int = P
     mean, var = learner.predict(states, return_var=True)
     goals = np.clip(mean, bounds[:, 0], bounds[:, 1])
     paddle, std = zip(*(paddle_at_goal(scene, g[:6], v[:6]) for g, v in zip(goals, var)))
-    ball = [ball_at(s, g[12]) for s, g in zip(states, goals)]
+    ball = [ball_at(s, g[T_HIT]) for s, g in zip(states, goals)]
     return {"value": states[:, dim], "paddle": np.array(paddle), "paddle_std": np.array(std),
-            "ball": np.array(ball), "t_hit": goals[:, 12]}
+            "ball": np.array(ball), "t_hit": goals[:, T_HIT]}
 
 
 def draw(readers: list[LogReader]) -> Figure:

@@ -14,11 +14,10 @@ import numpy as np
 
 from rskills.perception.ball_model import predict_path
 from rskills.sim.scripted import HIT_Y
+from rskills.skill.strike import T_HIT
 
 STEP = 1.0 / 240.0
 """The prediction's time step [s] (the crossing is interpolated between steps)."""
-T_HIT = 12
-"""Index of ``t_hit`` in the 13-D goal."""
 
 
 def arrival_time(state, decision_time: float, horizon: float = 1.2, hit_y: float = HIT_Y) -> float:

@@ -9,7 +9,7 @@ import numpy as np
 
 from rskills.sim.scripted import start_time
 from rskills.sim.thrower import Thrower
-from rskills.skill.strike import Striker, spread_order
+from rskills.skill.strike import T_HIT, Striker, spread_order
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +56,7 @@ def demonstrations(striker: Striker, state_source, thrower: Thrower, rng: np.ran
         except ValueError as error:  # the scripted striker cannot reach this throw in time
             log.info("demonstration skipped: %s", error)
             continue
-        if start_time(goal[12], striker.duration) < decision.time:
+        if start_time(goal[T_HIT], striker.duration) < decision.time:
             log.info("demonstration skipped: its swing starts before the decision at %.3f s", decision.time)
             continue
         if outcome.success and np.all((goal >= bounds[:, 0]) & (goal <= bounds[:, 1])):

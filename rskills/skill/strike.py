@@ -40,6 +40,8 @@ from rskills.sim.trial import run_trial
 
 OUTPUT_DIM = 13
 """6 joint positions [rad], 6 joint velocities [rad/s] at the hit, and ``t_hit`` [s] since the launch."""
+T_HIT = 12
+"""Index of ``t_hit`` in the goal (after the 6 joint positions and the 6 joint velocities)."""
 T_HIT_MAX = 1.0
 """Upper bound of ``t_hit`` [s]: this simulator's throws reach the robot at 0.55–0.75 s (the thesis: 1.7 s)."""
 def output_bounds(duration: float = SWING_DURATION, t_hit_max: float = T_HIT_MAX, decision_time: float = 0.0,
@@ -70,7 +72,7 @@ def split_goal(goal) -> tuple[np.ndarray, np.ndarray, float]:
     goal = np.asarray(goal, dtype=float)
     if goal.shape != (OUTPUT_DIM,):
         raise ValueError(f"goal must have shape ({OUTPUT_DIM},), got {goal.shape}")
-    return goal[:6].copy(), goal[6:12].copy(), float(goal[12])
+    return goal[:6].copy(), goal[6:T_HIT].copy(), float(goal[T_HIT])
 
 
 def make_goal(q_hit, qd_hit, t_hit: float) -> np.ndarray:

@@ -269,8 +269,8 @@ def epoch_metrics(epoch: int, train: list, test: list, errors: list, policy: Pol
     only)."""
     values = {"epoch": epoch, **{f"test_{key}": value for key, value in outcome_rates(test).items()}}
     if train:
-        values["train_hit_rate"] = float(np.mean([o.hit for o in train]))
-        values["train_success_rate"] = float(np.mean([o.success for o in train]))
+        rates = outcome_rates(train)
+        values.update({f"train_{key}": rates[key] for key in ("hit_rate", "success_rate")})
     values["samples"] = policy.samples
     values["regressed_on"] = policy.regressed_on
     values["seconds_per_trial"] = seconds

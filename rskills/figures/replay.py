@@ -170,16 +170,11 @@ def options(run: str | Path, camera_trials_n: int = CAMERA_TRIALS, trial: int | 
     return {"arm": arm_solids(scene), "extra": camera_stream(scene, trials) if trials else None}
 
 
-def table_and_net() -> dict:
-    """The scene boxes a table-tennis replay draws (:func:`rskills.sim.world.scene_boxes`)."""
-    return world.scene_boxes()
-
-
 def replay(run: str | Path, save: Path | None = None, camera_trials_n: int = CAMERA_TRIALS,
            trial: int | None = None) -> Path | None:
     """Replay ``run`` (directory or ``.mcap``) into the ``.rrd`` file ``save`` (a viewer if None) with the arm's
     solids and the camera stream when it is a striker run; opening on ``trial``'s own timeline if given."""
-    return log_replay.replay(run, save, scene=table_and_net(), trial=trial, **options(run, camera_trials_n, trial))
+    return log_replay.replay(run, save, scene=world.scene_boxes(), trial=trial, **options(run, camera_trials_n, trial))
 
 
 def _count(text: str) -> int:
@@ -195,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     extra.add_argument("--camera-trials", type=_count, default=CAMERA_TRIALS, metavar="N",
                        help="the last N recorded trials get the camera stream (default %(default)s)")
     try:
-        return log_replay.main(argv, table_and_net(),
+        return log_replay.main(argv, world.scene_boxes(),
                                lambda args: options(args.run, args.camera_trials, args.trial),
                                prog="python -m rskills.figures replay", parents=[extra])
     except RenderError as error:

@@ -22,7 +22,7 @@ from rskills.logs.resume import RunDirectory
 from rskills.perception import MotionCapture
 from rskills.skill import LaunchState, LearningLoop, Policy, Striker, TrackedState, output_bounds
 from rskills.skill.composer import composer_striker
-from rskills.skill.state import ROBOT_TO_WORLD, tracker_factory
+from rskills.skill.state import ROBOT_TO_WORLD, decision_time_of, tracker_factory
 
 SOURCES = ("launch", "ekf")
 """The choices of ``experiment.state_source``."""
@@ -37,7 +37,7 @@ def state_source(cfg: DictConfig, seed: np.random.SeedSequence):
     mocap = MotionCapture(robot_to_world=ROBOT_TO_WORLD, noise_std=exp.mocap_noise,
                           outlier_probability=exp.mocap_outlier_rate, dropout_probability=exp.mocap_dropout_rate)
     tracker = tracker_factory(tracker_settings(cfg.tracker), exp.tracker_gate, exp.mocap_noise)
-    return TrackedState(exp.decision_time, seed, mocap, tracker)
+    return TrackedState(decision_time_of(exp), seed, mocap, tracker)
 
 
 def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory | None = None) -> None:

@@ -26,6 +26,7 @@ from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.skill.policy import Policy
+from rskills.skill.state import decision_time_of
 from rskills.skill.strike import T_HIT, output_bounds
 
 SWEPT = ((0, "launch x [m]"), (3, "launch ẋ [m/s]"), (5, "launch ż [m/s]"))
@@ -55,8 +56,7 @@ def final_policy(reader: LogReader):
     fitted = int(exp["demonstrations"])
     if len(samples) < fitted:
         raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
-    decision_time = exp["decision_time"] if exp["state_source"] == "ekf" else 0.0
-    bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time, robot_from_config(config))
+    bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time_of(exp), robot_from_config(config))
     policy = Policy.from_config(exp, learner, bounds)
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
                [s.cost for s in samples[:fitted]])

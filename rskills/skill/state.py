@@ -15,6 +15,7 @@ the noise does not consume the run's generator (which draws the throws and explo
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import partial
 
@@ -150,6 +151,14 @@ class LaunchState:
         """The decision for ``throw`` (position (3,), velocity (3,)); ``sim`` and ``key`` are not used."""
         launch = launch_state(throw)
         return Decision(launch, launch, 0.0)
+
+
+def decision_time_of(experiment: Mapping) -> float:
+    """When a run's state source decides [s after the launch], from its ``experiment`` config:
+    ``experiment.decision_time`` for the tracker's estimate (``state_source`` "ekf"), the launch state's 0 else."""
+    if experiment["state_source"] == "ekf":
+        return float(experiment["decision_time"])
+    return LaunchState.decision_time
 
 
 class TrackedState:

@@ -3,7 +3,7 @@
 import numpy as np
 
 from rskills.perception import RigidTransform
-from rskills.skill.state import ROBOT_TO_WORLD, world_state
+from rskills.skill.state import ROBOT_TO_WORLD, LaunchState, decision_time_of, world_state
 
 
 def test_a_robot_frame_state_is_moved_to_the_world_its_velocity_rotated():
@@ -19,3 +19,8 @@ def test_a_robot_frame_state_is_moved_to_the_world_its_velocity_rotated():
     np.testing.assert_allclose(world_state(robot[0], turned), world[0])
     np.testing.assert_allclose(world_state(world[0], turned.inverse()), robot[0])
     np.testing.assert_array_equal(world_state(robot[0]), world_state(robot[0], ROBOT_TO_WORLD))
+
+
+def test_a_runs_decision_time_is_its_state_sources():
+    assert decision_time_of({"state_source": "ekf", "decision_time": 0.25}) == 0.25
+    assert decision_time_of({"state_source": "launch", "decision_time": 0.25}) == LaunchState.decision_time == 0.0

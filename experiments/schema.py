@@ -6,6 +6,8 @@ say is in each field's metadata: the range of every size and rate (:func:`ranged
 with each schema's cross-field rules by :func:`experiments.validate.validate` before anything is written. Each
 experiment YAML is a global-package file that puts the schema of its kind at ``experiment``
 (``defaults: [/schema/imitation@experiment]``) and may choose other groups for itself (``override /learner: toy``).
+A schema whose runner builds a settings dataclass of the library from its node (:func:`experiments.settings.build`:
+the studies', the tracker's, the primitives') takes its defaults from that dataclass.
 """
 
 from __future__ import annotations
@@ -24,9 +26,19 @@ from rskills.logs.recorder import COMPRESSIONS
 from rskills.logs.viewer import DEFAULT_ADDRESS
 from rskills.sim.robots import RobotSpec, get_robot
 from rskills.skill.demonstrations import SELECTIONS
+from rskills.skill.exploration import SparsificationStudy, ToyStudy
+from rskills.skill.imitation import (
+    ControllerSettings,
+    DMPSettings,
+    ImitationStudy,
+    PrimitiveSettings,
+    QPMPSettings,
+    SmoothingSettings,
+)
 from rskills.skill.loop import EVALUATIONS, LEARN_FROM
 from rskills.skill.policy import KERNELS, SPARSIFICATIONS
 from rskills.skill.state import GATES, TrackerSettings
+from rskills.skill.tracking import TrackingStudy
 
 
 def choices(name: str, values) -> type[StrEnum]:
@@ -138,35 +150,36 @@ class RerunMode(Enum):
 class SmoothingConfig:
     """Savitzky–Golay smoothing of demonstrations; ``window: null`` differentiates the raw positions."""
 
-    window: int | None = ranged(201, ge=3, why="samples, odd and above the order")
-    order: int = ranged(5, ge=0)
+    window: int | None = ranged(SmoothingSettings.window, ge=3, why="samples, odd and above the order")
+    order: int = ranged(SmoothingSettings.order, ge=0)
 
 
 @dataclass
 class QPMPConfig:
-    n_basis: int = ranged(100, ge=2, why="a basis needs two Gaussians")
-    lazy: bool = True
-    neighbourhood: int = ranged(0, ge=0, why="samples added beside a violated one")
-    accel_off_fraction: float = ranged(0.0, ge=0.0, lt=1.0, why="final fraction of the movement")
+    n_basis: int = ranged(QPMPSettings.n_basis, ge=2, why="a basis needs two Gaussians")
+    lazy: bool = QPMPSettings.lazy
+    neighbourhood: int = ranged(QPMPSettings.neighbourhood, ge=0, why="samples added beside a violated one")
+    accel_off_fraction: float = ranged(QPMPSettings.accel_off_fraction, ge=0.0, lt=1.0,
+                                       why="final fraction of the movement")
 
 
 @dataclass
 class DMPConfig:
-    n_basis: int = ranged(100, ge=2, why="a basis needs two Gaussians")
-    alpha_y: float = ranged(15.0, gt=0.0)
-    alpha_z: float = ranged(4.0, gt=0.0)
+    n_basis: int = ranged(DMPSettings.n_basis, ge=2, why="a basis needs two Gaussians")
+    alpha_y: float = ranged(DMPSettings.alpha_y, gt=0.0)
+    alpha_z: float = ranged(DMPSettings.alpha_z, gt=0.0)
 
 
 @dataclass
 class ControllerConfig:
     """Tracking controller of eq. 19; ``beta = alpha / 4``."""
 
-    alpha: float = ranged(15.0, gt=0.0, why="the controller's gain, 1/s")
+    alpha: float = ranged(ControllerSettings.alpha, gt=0.0, why="the controller's gain, 1/s")
 
 
 @dataclass
 class PrimitiveConfig:
-    dt: float = ranged(0.001, gt=0.0, le=0.1, why="s, the sample step")
+    dt: float = ranged(PrimitiveSettings.dt, gt=0.0, le=0.1, why="s, the sample step")
     smoothing: SmoothingConfig = field(default_factory=SmoothingConfig)
     qpmp: QPMPConfig = field(default_factory=QPMPConfig)
     dmp: DMPConfig = field(default_factory=DMPConfig)
@@ -278,18 +291,18 @@ class ImitationExperiment:
     name: str = MISSING
     kind: str = "imitation"
     description: str = ""
-    demo_noise: float = ranged(0.0, ge=0.0, why="rad")
-    compare_raw: bool = False
+    demo_noise: float = ranged(ImitationStudy.demo_noise, ge=0.0, why="rad")
+    compare_raw: bool = ImitationStudy.compare_raw
     n_basis: int | None = ranged(None, ge=2, why="overrides primitive.qpmp.n_basis (Fig. 3 uses 30)")
     p0: float | None = ranged(None)
     v0: float | None = ranged(None)
     pf: float | None = ranged(None)
     vf: float | None = ranged(None)
-    tf: float = ranged(1.0, gt=0.0, why="s, the new duration")
+    tf: float = ranged(ImitationStudy.tf, gt=0.0, why="s, the new duration")
     t_end: float | None = ranged(None, gt=0.0, why="s")
     position_limit: float | None = ranged(None, gt=0.0, why="rad, symmetric")
     via: ViaConfig | None = None
-    sensor_noise: float = ranged(0.0, ge=0.0, why="relative")
+    sensor_noise: float = ranged(ImitationStudy.sensor_noise, ge=0.0, why="relative")
     disturbance: DisturbanceConfig | None = None
 
 
@@ -305,13 +318,13 @@ class CrKRToyExperiment:
     name: str = MISSING
     kind: str = "crkr_toy"
     description: str = ""
-    frequency: float = ranged(6.283185307179586, gt=0.0, why="ω, rad per unit of s")
-    cost_scale: float = ranged(10.0, gt=0.0)
-    signal_variance: float = ranged(1.0, gt=0.0)
-    squared_lengthscale: float = ranged(0.5, gt=0.0)
-    demo_state: float = ranged(0.25, ge=0.0, le=1.0, why="s of the demonstration")
-    iterations: int = ranged(5, ge=0)
-    grid: int = ranged(201, ge=2, why="points the posterior is drawn at")
+    frequency: float = ranged(ToyStudy.frequency, gt=0.0, why="ω, rad per unit of s")
+    cost_scale: float = ranged(ToyStudy.cost_scale, gt=0.0)
+    signal_variance: float = ranged(ToyStudy.signal_variance, gt=0.0)
+    squared_lengthscale: float = ranged(ToyStudy.squared_lengthscale, gt=0.0)
+    demo_state: float = ranged(ToyStudy.demo_state, ge=0.0, le=1.0, why="s of the demonstration")
+    iterations: int = ranged(ToyStudy.iterations, ge=0)
+    grid: int = ranged(ToyStudy.grid, ge=2, why="points the posterior is drawn at")
 
 
 @dataclass
@@ -321,17 +334,17 @@ class SparsificationExperiment:
     name: str = MISSING
     kind: str = "sparsification"
     description: str = ""
-    tasks: list[StudyTask] = ranged([StudyTask.toy1d, StudyTask.synthetic6d], min_length=1)
-    schemes: list[StudyScheme] = ranged([StudyScheme.full, StudyScheme.first, StudyScheme["nguyen-tuong"],
-                                         StudyScheme.anms], min_length=1)
-    samples: int = ranged(10_000, ge=2)
-    demonstrations: int = ranged(5, ge=1)
-    full_limit: int = ranged(3000, ge=2, why="samples at which full CrKR stops")
-    evaluate_every: int = ranged(250, ge=1)
-    test_states: int = ranged(200, ge=1)
-    outputs: int = ranged(4, ge=1)
-    cost_width: float = ranged(0.2, gt=0.0)
-    task_seed: int = ranged(0, ge=0)  # the 6-D task's target function and test states; `seed` drives the learning
+    tasks: list[StudyTask] = ranged([StudyTask(t) for t in SparsificationStudy.tasks], min_length=1)
+    schemes: list[StudyScheme] = ranged([StudyScheme(s) for s in SparsificationStudy.schemes], min_length=1)
+    samples: int = ranged(SparsificationStudy.samples, ge=2)
+    demonstrations: int = ranged(SparsificationStudy.demonstrations, ge=1)
+    full_limit: int = ranged(SparsificationStudy.full_limit, ge=2, why="samples at which full CrKR stops")
+    evaluate_every: int = ranged(SparsificationStudy.evaluate_every, ge=1)
+    test_states: int = ranged(SparsificationStudy.test_states, ge=1)
+    outputs: int = ranged(SparsificationStudy.outputs, ge=1)
+    cost_width: float = ranged(SparsificationStudy.cost_width, gt=0.0)
+    # the 6-D task's target function and test states; `seed` drives the learning
+    task_seed: int = ranged(SparsificationStudy.task_seed, ge=0)
 
 
 @dataclass
@@ -346,15 +359,16 @@ class TrackingExperiment:
     name: str = MISSING
     kind: str = "tracking"
     description: str = ""
-    throws: int = ranged(1, ge=1)
-    duration: float = ranged(1.8, gt=0.0, why="s of flight")
-    horizon: float = ranged(0.5, gt=0.0, why="s predicted ahead")
-    noise_stds: list[float] = ranged([0.002], gt=0.0, min_length=1, why="m, the EKF inverts R")
-    outlier_rates: list[float] = ranged([0.03], ge=0.0, lt=1.0, min_length=1)
-    gates: list[Gate] = ranged([Gate.chi2], min_length=1)
-    dropout_rate: float = ranged(0.0, ge=0.0, lt=1.0)
-    record_paths: bool = False  # log every look-ahead path (Fig. 11); off for the study
-    predict_every: int = ranged(1, ge=1)  # predict ahead after every n-th frame (the study uses 3 for speed)
+    throws: int = ranged(TrackingStudy.throws, ge=1)
+    duration: float = ranged(TrackingStudy.duration, gt=0.0, why="s of flight")
+    horizon: float = ranged(TrackingStudy.horizon, gt=0.0, why="s predicted ahead")
+    noise_stds: list[float] = ranged(list(TrackingStudy.noise_stds), gt=0.0, min_length=1, why="m, the EKF inverts R")
+    outlier_rates: list[float] = ranged(list(TrackingStudy.outlier_rates), ge=0.0, lt=1.0, min_length=1)
+    gates: list[Gate] = ranged([Gate(g) for g in TrackingStudy.gates], min_length=1)
+    dropout_rate: float = ranged(TrackingStudy.dropout_rate, ge=0.0, lt=1.0)
+    record_paths: bool = TrackingStudy.record_paths  # log every look-ahead path (Fig. 11); off for the study
+    # predict ahead after every n-th frame (the study uses 3 for speed)
+    predict_every: int = ranged(TrackingStudy.predict_every, ge=1)
 
 
 @dataclass

@@ -13,7 +13,7 @@ Topics written (``<v>`` is empty for the Savitzky–Golay-filtered demonstration
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -36,20 +36,50 @@ log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
+class SmoothingSettings:
+    """Savitzky–Golay smoothing of a demonstration: ``window`` samples (None: the raw positions differentiated) and
+    the polynomial ``order``."""
+
+    window: int | None = 201
+    order: int = 5
+
+
+@dataclass(frozen=True)
+class QPMPSettings:
+    """QPMP's Gaussians, the lazy-constraint scheme (with ``neighbourhood`` samples added beside a violated one), and
+    the final fraction of the movement without acceleration limits (:class:`rskills.primitives.QPMP`)."""
+
+    n_basis: int = 100
+    lazy: bool = True
+    neighbourhood: int = 0
+    accel_off_fraction: float = 0.0
+
+
+@dataclass(frozen=True)
+class DMPSettings:
+    """The hitting DMP's Gaussians and gains (:class:`rskills.primitives.HittingDMP`)."""
+
+    n_basis: int = 100
+    alpha_y: float = 15.0
+    alpha_z: float = 4.0
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """The tracking controller's gain ``alpha`` [1/s] (eq. 19; ``beta = alpha / 4``)."""
+
+    alpha: float = 15.0
+
+
+@dataclass(frozen=True)
 class PrimitiveSettings:
     """The primitives' parameters (the ``primitive`` config group): step [s], smoothing, QPMP, DMP, controller."""
 
     dt: float = 0.001
-    window: int | None = 201
-    order: int = 5
-    qpmp_basis: int = 100
-    lazy: bool = True
-    neighbourhood: int = 0
-    accel_off_fraction: float = 0.0
-    dmp_basis: int = 100
-    alpha_y: float = 15.0
-    alpha_z: float = 4.0
-    alpha: float = 15.0
+    smoothing: SmoothingSettings = field(default_factory=SmoothingSettings)
+    qpmp: QPMPSettings = field(default_factory=QPMPSettings)
+    dmp: DMPSettings = field(default_factory=DMPSettings)
+    controller: ControllerSettings = field(default_factory=ControllerSettings)
 
 
 @dataclass(frozen=True)
@@ -79,7 +109,7 @@ class ImitationStudy:
         truth = thesis_demonstration(prim.dt)
         record(rec, "/demo/truth", truth, "demo", "analytic demo")
         positions = truth.q + rng.normal(0.0, self.demo_noise, truth.q.shape) if self.demo_noise else truth.q
-        variants = {"": differentiate(truth.t, positions, prim.window, prim.order)}
+        variants = {"": differentiate(truth.t, positions, prim.smoothing.window, prim.smoothing.order)}
         if self.compare_raw:
             variants["/raw"] = differentiate(truth.t, positions, window=None)
         items = variants.items() if progress is None else progress(variants.items(), len(variants))
@@ -96,8 +126,8 @@ class ImitationStudy:
         vf = demo.qd[-1, 0] if self.vf is None else self.vf
         record(rec, f"{prefix}/demo", demo, "demo", f"{name} demo")
         record(rec, f"{prefix}/demo/scaled", time_scaled(demo, self.tf), "reference", "scaled demo")
-        qpmp = QPMP(demo, n_basis=self.n_basis or prim.qpmp_basis, dt=prim.dt, lazy=prim.lazy,
-                    neighbourhood=prim.neighbourhood, accel_off_fraction=prim.accel_off_fraction)
+        qpmp = QPMP(demo, n_basis=self.n_basis or prim.qpmp.n_basis, dt=prim.dt, lazy=prim.qpmp.lazy,
+                    neighbourhood=prim.qpmp.neighbourhood, accel_off_fraction=prim.qpmp.accel_off_fraction)
         limits = Limits.symmetric(position=self.position_limit) if self.position_limit is not None else None
         via = () if self.via is None else (self.via,)
         try:
@@ -111,10 +141,10 @@ class ImitationStudy:
         planned = solution.trajectory
         record(rec, f"{prefix}/qp/planned", planned, "planned", "QP")
         t_end = self.t_end or self.tf
-        executed = track(planned, alpha=prim.alpha, dt=prim.dt, t_end=t_end, noise=self.sensor_noise,
+        executed = track(planned, alpha=prim.controller.alpha, dt=prim.dt, t_end=t_end, noise=self.sensor_noise,
                          disturbance=self.disturbance, rng=rng)
         record(rec, f"{prefix}/qp/executed", executed, "executed", "QP")
-        dmp = HittingDMP(prim.dmp_basis, prim.alpha_y, alpha_z=prim.alpha_z).fit(demo)
+        dmp = HittingDMP(prim.dmp.n_basis, prim.dmp.alpha_y, alpha_z=prim.dmp.alpha_z).fit(demo)
         dmp_run = dmp.rollout(p0, v0, pf, vf, self.tf, dt=prim.dt, t_end=t_end)
         record(rec, f"{prefix}/dmp/executed", dmp_run, "executed", "DMP")
         if prefix == "":

@@ -26,6 +26,7 @@ from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.skill.policy import Policy
+from rskills.skill.schedule import lam_at
 from rskills.skill.state import decision_time_of
 from rskills.skill.strike import T_HIT, output_bounds
 
@@ -41,12 +42,14 @@ TABLE = Table(height=world.TABLE_HEIGHT,
 
 
 def final_policy(reader: LogReader):
-    """The run's last CrKR policy (module docstring) and its output bounds (13, 2).
+    """The run's last CrKR policy (module docstring) and its output bounds (13, 2): its samples, and with a λ
+    schedule (``experiment.lam_decay``) the last epoch's λ.
 
     Raises
     ------
     ValueError
-        If the log is not a striker run's or holds fewer samples than its demonstrations.
+        If the log is not a striker run's, holds fewer samples than its demonstrations, or refitted its kernels
+        (``experiment.lengthscale_every``: the fitted length-scales are not logged).
     """
     config = reader.config()
     exp, learner = config.get("experiment", {}), config.get("learner", {})
@@ -62,6 +65,11 @@ def final_policy(reader: LogReader):
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
         policy.learn(s.state, s.goal, s.cost)
+    if exp.get("lengthscale_every"):
+        raise ValueError(f"{reader.path}: its kernels were refitted during the run (experiment.lengthscale_every), "
+                         f"which the log does not hold")
+    if exp.get("lam_decay") is not None:  # the last epoch's λ of the schedule
+        policy.set_lam(lam_at(exp["epochs"], exp["epochs"], learner["lam"], exp["lam_decay"]))
     return policy.learner, bounds
 
 

@@ -157,3 +157,17 @@ def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkey
     assert set(own_timelines(chunks, "/camera/mujoco")) == recorded  # each recorded trial's camera, live
     assert len(recorded) > 1 and len(made) == 1 and closed == made
     assert set(own_timelines(chunks, "/trajectories/trial/planned/hit/angle")) == recorded
+
+
+def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
+    from paths import run
+
+    reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=2", "experiment.train_throws=3",
+                 "experiment.test_throws=3", "experiment.demonstrations=2", "experiment.lam_decay=0.1",
+                 "learner.lam=1.0", "experiment.record_trials=0", "logging.rerun=off")
+    learner, bounds = policy.final_policy(reader)
+    assert learner.crkr.lam == pytest.approx(0.1)
+    last = [r for r in reader.trials() if r.outcome["test"] and r.outcome["epoch"] == 2]
+    for record in last:  # the goals the last test set played (with the first epoch's λ they would differ)
+        np.testing.assert_allclose(np.clip(learner.predict(record.outcome["state"]), bounds[:, 0], bounds[:, 1]),
+                                   record.outcome["goal"], rtol=0, atol=1e-9)

@@ -126,6 +126,11 @@ def paddle_restitution_mean(sim: Simulator, speeds=CALIBRATION_SPEEDS, phases: i
                           for v in speeds for f in np.arange(phases) / phases]))
 
 
+TABLE_DAMPING_MAX = 200.0
+"""Upper end [1/s] of the table damping's bisection: the soft table contact stops bouncing a dropped ball well
+below the default 2000 (the paddle's stiffer contact does not)."""
+
+
 def calibrate_contacts(sim: Simulator, drop_target: float = 0.23, restitution_target: float = 0.78,
                        iterations: int = 30) -> dict[str, float]:
     """Direct-form dampings [1/s] of ball–table and ball–paddle for the ITTF bounce and the paddle restitution.
@@ -139,7 +144,7 @@ def calibrate_contacts(sim: Simulator, drop_target: float = 0.23, restitution_ta
     dict
         ``{"ball_table": damping, "ball_paddle": damping}``.
     """
-    return {"ball_table": calibrate_damping(sim, "ball_table", drop_bounce_mean, drop_target,
+    return {"ball_table": calibrate_damping(sim, "ball_table", drop_bounce_mean, drop_target, high=TABLE_DAMPING_MAX,
                                             iterations=iterations),
             "ball_paddle": calibrate_damping(sim, "ball_paddle", paddle_restitution_mean, restitution_target,
                                              iterations=iterations)}

@@ -5,15 +5,18 @@ MuJoCo's default contacts do not bounce, and soft ones let a fast ball tunnel th
 ``solref`` — ``(-stiffness, -damping)``, a mass-normalised spring–damper — and a flat impedance ``solimp``
 (``d`` = 0.99 at any depth, so that restitution does not depend on penetration). The stiffness puts about 7.5
 timesteps in a contact (ω·h ≈ 0.42, so that where in a step a contact begins changes its restitution by at most
-±0.03); the damping was then tuned, at that timestep, for the restitution wanted.
+±0.03); the damping was then tuned, at that timestep, for the restitution wanted. The table's contact is softer
+(stiffness ÷ 3: ω·h ≈ 0.24, ≈ 13 steps in a contact), because the tracker predicts through its bounce: the
+scatter of its normal restitution over contact phases falls from σ 0.011 to 0.003 (a 0.8 m drop over 20 phases)
+at the same mean bounce; a ball at 4 m/s still stays ≥ 10 mm above the table top.
 
 Calibrated by :func:`rskills.sim.calibration.calibrate_contacts` at ``TIMESTEP`` = 1/1800 s (checked by
 ``tests/sim/test_contacts.py``): each damping bisected for the mean over five contact phases (where in a step the
 contact begins) — the ITTF bounce of 0.23 m, and a paddle restitution of 0.78 over 2, 5 and 8 m/s. (The same
 procedure at 1/2400 s with stiffness 1e6 gives the previous dampings, 61.6 and 161.3.)
 
-* table (damping 47.1): a ball dropped from 0.30 m (ball bottom above the table top, from rest, in air) bounces
-  to 0.220–0.243 m over contact phases (0.223 m at the first phase; mean 0.230).
+* table (stiffness 1.875e5, damping 26.86): a ball dropped from 0.30 m (ball bottom above the table top, from
+  rest, in air) bounces to 0.230 m (mean over contact phases; before the softer table: 0.220–0.243 m over them).
 * paddle (damping 121.7, arm held by PD): relative normal restitution 0.751–0.805 over 2–10 m/s and contact
   phases (0.766 / 0.802 / 0.771 / 0.779 at 2 / 5 / 8 / 10 m/s at the first phase; mean 0.780).
 """
@@ -58,12 +61,15 @@ CONTACT_STIFFNESS = 5.625e5
 of 1/1800 s) and a 10 m/s impact penetrates ≈ v/ω ≈ 13 mm, so the ball's centre (radius 20 mm) stays ≥ 7 mm short
 of the 1 cm paddle's mid-plane."""
 
-TABLE_DAMPING = 47.1
+TABLE_STIFFNESS = CONTACT_STIFFNESS / 3
+"""Direct-form stiffness [1/s²] of ball–table: ω = 433 rad/s, a contact lasts ≈ 7.3 ms (≈ 13 steps), so that its
+restitution hardly depends on where in a step it begins (module docstring); 4 m/s penetrates ≈ 9 mm."""
+TABLE_DAMPING = 26.86
 """Direct-form damping [1/s] of ball–table (calibrated: 0.30 m drop → 0.230 m bounce, mean over contact phases)."""
 PADDLE_DAMPING = 121.7
 """Direct-form damping [1/s] of ball–paddle (calibrated: normal restitution 0.78 over 2–8 m/s and contact phases)."""
 
-TABLE = PairParameters(CONTACT_STIFFNESS, TABLE_DAMPING, friction=(0.25, 0.25, 0.005, 0.0, 0.0))
+TABLE = PairParameters(TABLE_STIFFNESS, TABLE_DAMPING, friction=(0.25, 0.25, 0.005, 0.0, 0.0))
 """Ball–table pair (table-tennis table, friction 0.25)."""
 NET = PairParameters(CONTACT_STIFFNESS, 450.0, friction=(0.3, 0.3, 0.005, 0.0, 0.0))
 """Ball–net pair: a heavily damped (dead) contact, a stand-in for the soft net. The uncalibrated pairs (net,

@@ -73,10 +73,10 @@ class TrackerSettings:
     rate_hz: float = 120.0
     process_noise: float = 3e-4
     max_rejections: int = 4
-    restitution: tuple[float, ...] = field(default=(0.92, 0.92, -0.918))
+    restitution: tuple[float, ...] = field(default=(0.9185, 0.9185, -0.9267))
     bounce_std: float = 0.05
-    spin_lift: float = 0.0509
-    contact_time: float = 0.00404
+    spin_lift: float = 0.0416
+    contact_time: float = 0.00700
 
 
 def tracker_table(restitution, spin_lift: float = 0.0, contact_time: float = 0.0) -> Table:

@@ -16,12 +16,12 @@ def fit(sim):
 def test_the_fit_finds_the_spin_and_the_contact_time(fit):
     assert fit["throws"] == 12
     assert fit["rms"] < fit["rms_instant_no_spin"]
-    # the ball leaves with topspin (κ > 0: the lift pushes a ball moving in +y down) after a contact of ~ 4 ms
-    # (the contacts' spring: π/ω = 4.2 ms); tangential and normal factors near the contact's measured 0.92, -0.91
+    # the ball leaves with topspin (κ > 0: the lift pushes a ball moving in +y down) after a contact of ~ 7 ms
+    # (the table contact's spring: π/ω = 7.3 ms); tangential and normal factors near the contact's measured 0.92, -0.92
     assert 0.02 < fit["spin_lift"] < 0.1
-    assert 0.003 < fit["contact_time"] < 0.005
+    assert 0.006 < fit["contact_time"] < 0.008
     assert fit["tangential"] == pytest.approx(0.92, abs=0.02)
-    assert fit["normal"] == pytest.approx(-0.915, abs=0.02)
+    assert fit["normal"] == pytest.approx(-0.925, abs=0.02)
 
 
 def test_prediction_errors_are_zero_for_the_models_own_flights():

@@ -95,9 +95,9 @@ def test_the_trackers_bounce_model_predicts_held_out_simulated_throws(compose_co
                                                            tracker.contact_time))
     before = bounce_prediction_errors(flights, world_table((0.92, 0.92, -0.905)))
     rms = lambda e: float(np.sqrt(np.mean(e**2)))
-    # measured: 6.0 mm against 10.7 mm (median 5.7 against 16.6 mm); what remains is the simulator's scatter of the
-    # normal restitution over where in a step the contact begins
-    assert rms(fitted) < 0.008 and rms(fitted) < 0.7 * rms(before)
+    # measured: 1.8 mm against 11.2 mm (median 1.4 against 17.5 mm); on the stiffer table contact before
+    # contacts.TABLE_STIFFNESS, whose restitution scattered over where in a step the contact began, 6.0 mm
+    assert rms(fitted) < 0.004 and rms(fitted) < 0.7 * rms(before)
     assert np.median(np.linalg.norm(fitted, axis=1)) < 0.5 * np.median(np.linalg.norm(before, axis=1))
 
 

@@ -16,6 +16,14 @@ def test_drop_bounce_whatever_the_contact_phase(sim):
     assert np.all(np.abs(np.array(heights) - 0.23) <= 0.02), heights
 
 
+def test_the_tables_restitution_hardly_depends_on_where_in_a_step_the_contact_begins(sim):
+    """The softer table contact (contacts.TABLE_STIFFNESS): a 0.8 m drop's restitution over 10 contact phases.
+    Measured σ 0.003; the stiffer contact before it gave 0.011, most of the tracker's error across a bounce."""
+    drop, v = 0.8, np.sqrt(2 * 9.81 * 0.8)
+    e = [np.sqrt(drop_bounce_height(sim, drop + v * TIMESTEP * f) / drop) for f in np.arange(10) / 10]
+    assert np.std(e) < 0.006, e
+
+
 @pytest.mark.parametrize("speed", [2.0, 5.0, 8.0])
 def test_paddle_restitution(sim, speed):
     assert paddle_restitution(sim, speed) == pytest.approx(0.78, abs=0.05)

@@ -57,9 +57,9 @@ SOLIMP = (0.99, 0.99, 0.001, 0.5, 2.0)
 """Flat impedance for every ball pair: ``d`` = 0.99 whatever the penetration."""
 
 CONTACT_STIFFNESS = 5.625e5
-"""Direct-form stiffness [1/s²] of the ball pairs: ω = √k = 750 rad/s, a contact lasts ≈ π/ω ≈ 4.2 ms (≈ 7.5 steps
-of 1/1800 s) and a 10 m/s impact penetrates ≈ v/ω ≈ 13 mm, so the ball's centre (radius 20 mm) stays ≥ 7 mm short
-of the 1 cm paddle's mid-plane."""
+"""Direct-form stiffness [1/s²] of the ball pairs but the table's (:data:`TABLE_STIFFNESS`): ω = √k = 750 rad/s, a
+contact lasts ≈ π/ω ≈ 4.2 ms (≈ 7.5 steps of 1/1800 s) and a 10 m/s impact penetrates ≈ v/ω ≈ 13 mm, so the
+ball's centre (radius 20 mm) stays ≥ 7 mm short of the 1 cm paddle's mid-plane."""
 
 TABLE_STIFFNESS = CONTACT_STIFFNESS / 3
 """Direct-form stiffness [1/s²] of ball–table: ω = 433 rad/s, a contact lasts ≈ 7.3 ms (≈ 13 steps), so that its

@@ -40,7 +40,8 @@ from rskills.sim import contacts
 TIMESTEP = 1.0 / 1800.0
 """Physics timestep [s]; 15 steps make one 1/120 s camera frame, 3 one 1/600 s composer control step. A contact's
 restitution depends on where in a step it begins (the explicit spring): the ball contacts' stiffness is chosen for
-ω·h ≈ 0.42 (:data:`contacts.CONTACT_STIFFNESS`), which keeps that scatter at ±0.03. 1/2400 s with the same ω·h
+ω·h ≈ 0.42 (:data:`contacts.CONTACT_STIFFNESS`), which keeps that scatter at ±0.03; the table's, which the tracker
+predicts through, ω·h ≈ 0.24 (:data:`contacts.TABLE_STIFFNESS`: σ 0.003). 1/2400 s with the same ω·h
 gives the same contacts at 1.33× the cost; 1/1200 s would need contacts soft enough for a fast ball to tunnel
 through the paddle."""
 CAMERA_RATE = 120.0

@@ -383,14 +383,17 @@ class StrikerExperiment:
     which methods and parameters are chosen. After the last epoch the final policy plays the first ``final_throws``
     of the final set once; a validation run never does (:data:`rskills.sim.thrower.THROW_SETS`). ``arrival_window``
     > 0 keeps ``t_hit`` within that many seconds of the ball's predicted arrival at the hitting plane
-    (:mod:`rskills.skill.arrival`). ``landing_weight`` > 0 adds that many times a landing term (its width ``landing_width``) to a success's cost
-(:mod:`rskills.skill.landing`). ``lam_decay`` schedules λ from ``learner.lam`` in the first training epoch to ``learner.lam``
-× it in the last, geometrically (:func:`rskills.skill.schedule.lam_at`). ``lengthscale_every`` > 0 refits the kernels' length-scales by
-marginal likelihood (eq. 6–7) every that many epochs on at most ``lengthscale_samples`` samples. ``kernel``: "thesis" (one SE-ARD kernel per output, the thesis code's
-    hyper-parameters) or "launch" (one shared kernel, unit variance, length-scales = the launch distribution's
-    ranges). ``t_hit_max`` bounds ``t_hit`` [s] from above; the lower bound is ``swing_duration``. ``state_source``
-    "ekf" decides on the tracker's estimate after the ball's first ``decision_time`` s, seen by the motion capture
-    with the ``mocap_*`` settings and tracked by the EKF (``tracker`` group, gate ``tracker_gate``): see
+    (:mod:`rskills.skill.arrival`). ``landing_weight`` > 0 adds that many times a landing term (its width
+    ``landing_width``) to a success's cost (:mod:`rskills.skill.landing`). ``lam_decay`` schedules λ from
+    ``learner.lam`` in the first training epoch to ``learner.lam`` × it in the last, geometrically
+    (:func:`rskills.skill.schedule.lam_at`). ``lengthscale_every`` > 0 refits the kernels' length-scales by marginal
+    likelihood (eq. 6–7) every that many epochs on at most ``lengthscale_samples`` samples. None of the three is on in
+    any experiment: each was measured on validation and not adopted (README, "The protocol"). ``kernel``: "thesis"
+    (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared kernel, unit
+    variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s] from above; the
+    lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate after the ball's
+    first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and tracked by the EKF
+    (``tracker`` group, gate ``tracker_gate``): see
     :mod:`rskills.skill.state`.
     """
 

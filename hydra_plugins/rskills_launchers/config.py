@@ -21,12 +21,21 @@ EXPORTS = [f"export {name}={value}" for name, value in ONE_THREAD.items()]
 """The same, as the shell commands a submitit job runs before Python starts (its ``setup``)."""
 
 
+RAY_SYSTEM_CONFIG = {"worker_niceness": 0}
+"""A local instance's Ray settings (``ray.init``'s ``_system_config``; names from Ray's ``ray_config_def.h``).
+
+``worker_niceness`` 0: Ray starts its workers at niceness 15 (its default, to keep its own processes responsive),
+so that any other process at niceness 0 in the same scheduling group, the sweep's driver and Ray's own servers
+included, takes the core from a job as soon as it wakes; joblib's and submitit's jobs run at 0."""
+
+
 @dataclass
 class RayLocalConf:
     """``ray.init`` options of a local instance (a cluster's nodes set theirs with ``ray start``)."""
 
     num_cpus: int | None = None  # None: every core; each job takes remote.num_cpus of them
     object_store_memory: int = 78_643_200  # bytes; the jobs pass configs and return small results
+    system_config: dict[str, Any] = field(default_factory=lambda: dict(RAY_SYSTEM_CONFIG))  # ray.init's _system_config
 
 
 @dataclass

@@ -93,7 +93,8 @@ class RayLauncher(Launcher):
     address : str or None
         The cluster to join (``host:port``, ``auto``); None: ``RAY_ADDRESS`` if set, else a local instance.
     local : mapping
-        ``ray.init`` options of a local instance only (``num_cpus``: None = all cores; ``object_store_memory``).
+        ``ray.init`` options of a local instance only (``num_cpus``: None = all cores; ``object_store_memory``;
+        ``system_config``: Ray's settings, ``ray.init``'s ``_system_config``, e.g. ``worker_niceness``).
     init : mapping
         Further ``ray.init`` options, local or not (``namespace``, ``log_to_driver``, ...).
     remote : mapping
@@ -121,8 +122,12 @@ class RayLauncher(Launcher):
             runtime_env = dict(self.init.get("runtime_env") or {})
             runtime_env["env_vars"] = {**runtime_env.get("env_vars", {}), **self.env}
             return {**self.init, "address": address, "runtime_env": runtime_env}
+        local = dict(self.local)
+        system_config = local.pop("system_config", None)
+        if system_config:
+            local["_system_config"] = system_config
         # "local": a new instance even if `ray start` runs on this machine (None would join it).
-        return {**self.init, **self.local, "address": "local", "include_dashboard": False,
+        return {**self.init, **local, "address": "local", "include_dashboard": False,
                 "dashboard_host": LOOPBACK, "_node_ip_address": LOOPBACK}
 
     def start(self) -> bool:

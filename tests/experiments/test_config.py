@@ -113,3 +113,22 @@ def test_the_ray_launcher_gives_a_cluster_its_environment_as_the_jobs_runtime_en
     assert options["runtime_env"] == {"env_vars": {"A": "x", "OMP_NUM_THREADS": "1"}, "pip": ["y"]}
     local = launcher.init_options(None)  # a local instance's jobs inherit env instead; the user's own is kept
     assert local["address"] == "local" and local["runtime_env"] == {"env_vars": {"A": "x"}, "pip": ["y"]}
+
+
+def test_the_ray_launcher_gives_only_a_local_instance_its_ray_settings():
+    """``local.system_config`` (worker niceness 0) is ``ray.init``'s ``_system_config`` for a local instance only:
+    Ray refuses ``_system_config`` when joining a cluster."""
+    from hydra.utils import instantiate
+    from omegaconf import OmegaConf
+
+    from hydra_plugins.rskills_launchers.config import RayConf
+
+    launcher = instantiate(OmegaConf.structured(RayConf))
+    local = launcher.init_options(None)
+    assert local["_system_config"] == {"worker_niceness": 0} and "system_config" not in local
+    assert "_system_config" not in launcher.init_options("10.0.0.1:6379")
+    config = OmegaConf.structured(RayConf)
+    config.local.system_config = {}
+    off = instantiate(config).init_options(None)
+    assert "_system_config" not in off and "system_config" not in off  # Ray's own defaults
+

@@ -51,25 +51,28 @@ def test_a_local_ray_instance_listens_on_127_0_0_1_only():
 ENVIRONMENT = """
 import json, os
 os.environ["OMP_NUM_THREADS"] = "4"  # the driver's own; each job gets the launcher's one thread
+from hydra.utils import instantiate
 from omegaconf import OmegaConf
-from hydra_plugins.rskills_launchers.ray_launcher import RayLauncher
-launcher = RayLauncher(local=OmegaConf.create({"num_cpus": 1}), env=OmegaConf.create({"OMP_NUM_THREADS": "1"}))
+from hydra_plugins.rskills_launchers.config import RayConf
+launcher = instantiate(OmegaConf.structured(RayConf), local={"num_cpus": 1})  # hydra/launcher=ray's defaults
 assert launcher.start()
 import ray
 try:
     @ray.remote(num_cpus=1)
     def job():
-        return os.environ.get("OMP_NUM_THREADS")
-    print(json.dumps([ray.get(job.remote()), os.environ["OMP_NUM_THREADS"]]))
+        return os.environ.get("OMP_NUM_THREADS"), os.nice(0)
+    print(json.dumps([*ray.get(job.remote()), os.environ["OMP_NUM_THREADS"]]))
 finally:
     ray.shutdown()
 """
 
 
-def test_a_local_instances_jobs_inherit_the_launchers_environment():
-    """No task runtime_env (it would bar the instance's first workers): the local raylet starts with ``env``."""
+def test_a_local_instances_jobs_inherit_the_launchers_environment_and_niceness():
+    """No task runtime_env (it would bar the instance's first workers): the local raylet starts with ``env``; and
+    the jobs run at niceness 0 (Ray's default is 15), as joblib's do."""
     result = subprocess.run([sys.executable, "-c", ENVIRONMENT], cwd=ROOT, capture_output=True, text=True,
                             timeout=300, check=False)
     assert result.returncode == 0, result.stderr[-3000:]
-    job, driver = json.loads(result.stdout.strip().splitlines()[-1])
-    assert job == "1" and driver == "4"  # and the driver's own environment is given back
+    threads, niceness, driver = json.loads(result.stdout.strip().splitlines()[-1])
+    assert threads == "1" and driver == "4"  # and the driver's own environment is given back
+    assert niceness == os.nice(0)  # the driver's (this test's) niceness, 0 unless the test itself runs niced

@@ -174,11 +174,12 @@ thumbnails: figures | $(DEV)
 bench: $(BENCH)
 	$(PY) -m rskills.bench
 
-# The launchers' own overhead on a 20-job sweep (joblib, Ray, submitit_local on 2 workers; two rounds, each
-# launcher in turn, so that a change of the machine's load falls on all of them), Ray's fixed start-up and
-# shutdown alone, and the cost of a Fig. 9 trial: results/bench/sweep.md.
+# The launchers' own overhead on a 20-job sweep (2 workers; two rounds, each launcher in turn, so that a change of
+# the machine's load falls on all of them): short jobs (~1 s) on joblib, Ray and submitit_local, long ones (5 epochs
+# of 50 + 50 throws, ~10 s) on joblib and Ray; Ray's fixed start-up and shutdown alone; the cost of a Fig. 9 trial:
+# results/bench/sweep.md (about 15 min on a quiet machine).
 bench-sweep: $(RAY)
-	$(PY) -m rskills.bench.sweep_bench --repeats 2
+	$(PY) -m rskills.bench.sweep_bench --repeats 2 --sizes short,long
 
 clean-results:
 	rm -rf $(RUNS) $(FIGDIR)/*.png $(FIGDIR)/*.pdf results/bench/*.json results/bench/*.md

@@ -1,15 +1,20 @@
-"""``python -m rskills.bench.sweep_bench [--launchers joblib,ray,submitit_local] [--workers 2] [--out DIR]``: the
-launchers' own overhead on one sweep, and the cost of a Fig. 9 trial (``make bench-sweep``).
+"""``python -m rskills.bench.sweep_bench [--launchers joblib,ray,submitit_local] [--sizes short,long] [--workers 2]
+[--out DIR]``: the launchers' own overhead on one sweep, and the cost of a Fig. 9 trial (``make bench-sweep``).
 
-Each launcher runs the same 20-job Fig. 9 sweep (4 λ × 5 seeds, each job 2 epochs of a few throws: small, so that
-the three sweeps fit in minutes) into a fresh directory, through the CLI (``python -m experiments.run -m``), on
-``--workers`` workers. Measured: the sweep's wall time W around the CLI call, and each job's own time T_i (its
-log's wall clock from start to end, :mod:`rskills.figures.sweep_summary`). The launcher's overhead is
-W − ΣT_i / workers: starting the driver, the workers and the jobs' processes, importing, passing configs and
-results, idle workers. Ray's own fixed cost is measured apart as well (:func:`measure_ray_startup`: starting a
-local instance as the launcher does, one trivial task per worker, and stopping it), against the 10 % of joblib's
-wall time that the issue's goal allows. Then one whole Fig. 9 job (25 epochs of 50 + 50 throws, λ = 1, seed 0)
-gives the cost of a trial, from which the wall time of a larger sweep is estimated (:func:`estimate`).
+Each launcher runs the same 20-job Fig. 9 sweep (4 λ × 5 seeds) into a fresh directory, through the CLI
+(``python -m experiments.run -m``), on ``--workers`` workers, with jobs of each size in ``--sizes``
+(:data:`JOB_SIZES`): ``short`` jobs (2 epochs of 10 + 10 throws, ~1 s each on a quiet machine), whose sweep a fixed
+start-up of a few seconds dominates, and ``long`` ones (5 epochs of 50 + 50 throws, a fifth of a Fig. 9 job), the
+launchers of ``--long-launchers`` only. Rounds alternate the launchers (joblib, ray, …, joblib, ray, …), so that a
+change of the machine's load falls on all of them; each sweep is compared with joblib's of the same round and size.
+
+Measured: the sweep's wall time W around the CLI call, and each job's own time T_i (its log's wall clock from start
+to end, :mod:`rskills.figures.sweep_summary`). The launcher's overhead is W − ΣT_i / workers: starting the driver,
+the workers and the jobs' processes, importing, passing configs and results, idle workers. Ray's own fixed cost is
+measured apart as well (:func:`measure_ray_startup`: starting a local instance as the launcher does, one trivial
+task per worker, and stopping it), against the 10 % of joblib's wall time that the issue's goal allows. Then one
+whole Fig. 9 job (25 epochs of 50 + 50 throws, λ = 1, seed 0) gives the cost of a trial, from which the wall time of
+a larger sweep is estimated (:func:`estimate`).
 
 Writes ``sweep.json`` (every number) and ``sweep.md`` (the tables) to ``DIR`` (default ``results/bench``). Wall
 times on a shared machine are noisy; the overhead is a difference of two of them.
@@ -30,13 +35,17 @@ import time
 from pathlib import Path
 from typing import Any
 
+from hydra_plugins.rskills_launchers.config import RayLocalConf
 from rskills.figures.sweep_summary import FINISHED, summarize
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_OUT = REPO_ROOT / "results" / "bench"
-SMALL_JOB = ("experiment=fig9", "experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10",
-             "experiment.final_throws=0",
-             "logging.progress=false")
+JOB = ("experiment=fig9", "experiment.final_throws=0", "logging.progress=false")
+JOB_SIZES = {
+    "short": ("experiment.epochs=2", "experiment.train_throws=10", "experiment.test_throws=10"),
+    "long": ("experiment.epochs=5", "experiment.train_throws=50", "experiment.test_throws=50"),
+}
+"""Each sweep job's size: epochs of exploration + test throws (a Fig. 9 job is 25 epochs of 50 + 50)."""
 SWEEP = ("learner.lam=0.01,0.1,1.0,2.0", "seed=0,1,2,3,4")
 LAUNCHERS = {
     "joblib": lambda workers: ("hydra/launcher=joblib", f"hydra.launcher.n_jobs={workers}"),
@@ -61,17 +70,19 @@ def run_sweep(out: Path, overrides: tuple[str, ...]) -> float:
     return elapsed
 
 
-def measure_launcher(launcher: str, workers: int, root: Path) -> dict[str, Any]:
-    """The 20-job sweep on ``launcher``: wall time, the jobs' summed time, the overhead (module docstring)."""
-    out = root / launcher
+def measure_launcher(launcher: str, workers: int, root: Path, size: str = "short") -> dict[str, Any]:
+    """The 20-job sweep of ``size`` jobs on ``launcher``: wall time, the jobs' summed time, the overhead (module
+    docstring)."""
+    out = root / f"{size}-{launcher}"
     load = os.getloadavg()[0]
-    wall = run_sweep(out, (*SMALL_JOB, *SWEEP, *LAUNCHERS[launcher](workers)))
+    wall = run_sweep(out, (*JOB, *JOB_SIZES[size], *SWEEP, *LAUNCHERS[launcher](workers)))
     rows = summarize(out)
     if not rows or any(row.status != FINISHED for row in rows):
         raise RuntimeError(f"{launcher}: not every job finished: {[(row.job, row.status) for row in rows]}")
     jobs = sum(row.wall_time_s for row in rows)
     overhead = wall - jobs / workers
-    return {"launcher": launcher, "workers": workers, "jobs": len(rows), "trials": sum(row.trials for row in rows),
+    return {"launcher": launcher, "size": size, "workers": workers, "jobs": len(rows),
+            "trials": sum(row.trials for row in rows),
             "wall_s": wall, "job_seconds": jobs, "overhead_s": overhead, "overhead_per_job_s": overhead / len(rows),
             "load_before": load, "load_after": os.getloadavg()[0]}
 
@@ -126,22 +137,52 @@ def estimate(seconds_per_trial: float, trials_per_job: int, jobs: int, cores: in
     return math.ceil(jobs / cores) * (trials_per_job * seconds_per_trial + overhead_per_job_s)
 
 
+def _median(values: list[float]) -> float:
+    ordered = sorted(values)
+    middle = len(ordered) // 2
+    return ordered[middle] if len(ordered) % 2 else 0.5 * (ordered[middle - 1] + ordered[middle])
+
+
+def vs_joblib(launchers: list[dict[str, Any]], m: dict[str, Any]) -> float | None:
+    """``m``'s wall time over joblib's in the same round and size, or None (no such joblib sweep)."""
+    base = next((b["wall_s"] for b in launchers
+                 if b["launcher"] == "joblib" and b["round"] == m["round"] and b.get("size") == m.get("size")), None)
+    return m["wall_s"] / base if base else None
+
+
 def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: int,
-           ray_startup: list[dict[str, Any]] | None = None) -> str:
+           ray_startup: list[dict[str, Any]] | None = None, ray_settings: dict[str, Any] | None = None) -> str:
+    first = launchers[0]
     lines = ["# Sweep launchers: overhead on 2 cores", "",
-             f"The same {launchers[0]['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}, each job "
-             f"`{' '.join(SMALL_JOB[1:4])}`) on {launchers[0]['workers']} workers. Overhead = wall − Σ job time / "
-             "workers (module `rskills.bench.sweep_bench`). Wall times on a shared machine: noisy.", "",
-             "| round | launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs joblib "
-             "(same round) | load average (1 min) before, after |",
-             "|---:|---|---:|---:|---:|---:|---:|---|"]
+             f"The same {first['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}) on {first['workers']} workers, with "
+             "jobs of each size: " + "; ".join(f"{size} `{' '.join(JOB_SIZES[size])}`" for size in JOB_SIZES) +
+             ". Overhead = wall − Σ job time / workers (module `rskills.bench.sweep_bench`). Wall times on a "
+             "shared machine: noisy.", ""]
+    if ray_settings is not None:
+        lines += [f"Ray's local instance: `_system_config` {json.dumps(ray_settings)}.", ""]
+    lines += ["| round | size | launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs "
+              "joblib (same round) | load average (1 min) before, after |",
+              "|---:|---|---|---:|---:|---:|---:|---:|---|"]
     for m in launchers:
-        base = next((b["wall_s"] for b in launchers if b["launcher"] == "joblib" and b["round"] == m["round"]), None)
-        ratio = f"{m['wall_s'] / base - 1:+.0%}" if base else "–"
-        lines.append(f"| {m['round']} | {m['launcher']} | {m['wall_s']:.1f} | {m['job_seconds']:.1f} | "
-                     f"{m['overhead_s']:.1f} | {m['overhead_per_job_s']:.2f} | {ratio} | "
-                     f"{m['load_before']:.1f}, {m['load_after']:.1f} |")
-    joblib_walls = sorted(m["wall_s"] for m in launchers if m["launcher"] == "joblib")
+        ratio = vs_joblib(launchers, m)
+        lines.append(f"| {m['round']} | {m.get('size', 'short')} | {m['launcher']} | {m['wall_s']:.1f} | "
+                     f"{m['job_seconds']:.1f} | {m['overhead_s']:.1f} | {m['overhead_per_job_s']:.2f} | "
+                     f"{f'{ratio - 1:+.0%}' if ratio else '–'} | {m['load_before']:.1f}, {m['load_after']:.1f} |")
+    summary = []
+    for size in JOB_SIZES:
+        for name in LAUNCHERS:
+            sweeps = [m for m in launchers if m["launcher"] == name and m.get("size") == size]
+            if not sweeps:
+                continue
+            overhead = _median([m["overhead_per_job_s"] for m in sweeps])
+            ratios = [r for r in (vs_joblib(launchers, m) for m in sweeps) if r is not None]
+            ratio = (f"{_median(ratios) - 1:+.1%} | {'yes' if abs(_median(ratios) - 1) <= 0.1 else 'no'}"
+                     if ratios and name != "joblib" else "– | –")
+            summary.append(f"| {size} | {name} | {len(sweeps)} | {overhead:.2f} | {ratio} |")
+    if summary:
+        lines += ["", "| size | launcher | rounds | overhead per job, median [s] (goal < 2) | wall vs joblib, median "
+                  "| within 10 % |", "|---|---|---:|---:|---:|---|", *summary]
+    joblib_walls = sorted(m["wall_s"] for m in launchers if m["launcher"] == "joblib" and m.get("size") == "short")
     if ray_startup:
         lines += ["", "# Ray's fixed cost per sweep", "",
                   "A fresh interpreter imports Ray, starts a local instance with the launcher's options, runs one "
@@ -152,11 +193,12 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
         lines += [f"| {r['import_s']:.2f} | {r['start_s']:.2f} | {r['first_tasks_s']:.2f} | {r['shutdown_s']:.2f} | "
                   f"{r['total_s']:.2f} | {r['load_before']:.1f} |" for r in ray_startup]
         if joblib_walls:
-            median = joblib_walls[len(joblib_walls) // 2]
-            lines += ["", f"10 % of joblib's wall time (median {median:.1f} s) is {0.1 * median:.1f} s."]
+            median = _median(joblib_walls)
+            lines += ["", f"10 % of joblib's wall time on the short jobs (median {median:.1f} s) is "
+                      f"{0.1 * median:.1f} s."]
     if trial is not None:
-        joblib = sorted(m["overhead_per_job_s"] for m in launchers if m["launcher"] == "joblib")
-        overhead = max(joblib[len(joblib) // 2], 0.0) if joblib else 0.0
+        joblib = [m["overhead_per_job_s"] for m in launchers if m["launcher"] == "joblib"]
+        overhead = max(_median(joblib), 0.0) if joblib else 0.0
         lines += ["", f"# A Fig. 9 trial: {trial['seconds_per_trial'] * 1e3:.1f} ms",
                   "", f"One whole Fig. 9 job (`{' '.join(FULL_JOB[1:3])}`): {trial['trials']} trials in "
                   f"{trial['job_seconds']:.1f} s of its own time ({trial['job_wall_s']:.1f} s with the process's "
@@ -175,6 +217,9 @@ def main(argv: list[str] | None = None) -> int:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--launchers", default=",".join(LAUNCHERS), help="comma-separated, of " + ", ".join(LAUNCHERS))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--sizes", default="short", help="comma-separated job sizes, of " + ", ".join(JOB_SIZES))
+    parser.add_argument("--long-launchers", default="joblib,ray",
+                        help="the launchers that also run the long jobs (of --launchers)")
     parser.add_argument("--repeats", type=int, default=1, help="rounds over the launchers (each round in turn, "
                         "so that a change of the machine's load falls on all of them)")
     parser.add_argument("--no-trial", action="store_true", help="skip the whole Fig. 9 job")
@@ -182,18 +227,21 @@ def main(argv: list[str] | None = None) -> int:
                         help="times to measure Ray's fixed cost alone (0: not; needs the ray extra)")
     parser.add_argument("--out", type=Path, default=DEFAULT_OUT)
     args = parser.parse_args(argv)
-    unknown = sorted(set(args.launchers.split(",")) - set(LAUNCHERS))
-    if unknown:
-        parser.error(f"unknown launchers {unknown}; known: {list(LAUNCHERS)}")
+    names, sizes, long_names = args.launchers.split(","), args.sizes.split(","), args.long_launchers.split(",")
+    for given, known, what in ((names + long_names, LAUNCHERS, "launchers"),
+                               (sizes, JOB_SIZES, "sizes")):
+        unknown = sorted(set(given) - set(known))
+        if unknown:
+            parser.error(f"unknown {what} {unknown}; known: {list(known)}")
+    plan = [(size, name) for size in sizes for name in names if size == "short" or name in long_names]
     root = Path(tempfile.mkdtemp(prefix="sweep-bench-"))
     try:
         launchers = []
         for round_ in range(args.repeats):
-            for name in args.launchers.split(","):
-                launchers.append({"round": round_, **measure_launcher(name, args.workers, root / str(round_))})
+            for size, name in plan:
+                launchers.append({"round": round_, **measure_launcher(name, args.workers, root / str(round_), size)})
                 print(f"{name}: {launchers[-1]}", flush=True)
-        ray_startup = [measure_ray_startup(args.workers) for _ in range(args.ray_startup)] \
-            if "ray" in args.launchers.split(",") else []
+        ray_startup = [measure_ray_startup(args.workers) for _ in range(args.ray_startup)] if "ray" in names else []
         for measured in ray_startup:
             print(f"ray start-up: {measured}", flush=True)
         trial = None if args.no_trial else measure_trial(root)
@@ -203,8 +251,9 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "sweep.json").write_text(json.dumps(
         {"launchers": launchers, "ray_startup": ray_startup, "trial": trial,
+         "ray_system_config": RayLocalConf().system_config,
          "machine": {"platform": platform.platform(), "python": sys.version.split()[0]}}, indent=2))
-    (args.out / "sweep.md").write_text(report(launchers, trial, jobs, ray_startup))
+    (args.out / "sweep.md").write_text(report(launchers, trial, jobs, ray_startup, RayLocalConf().system_config))
     print(f"wrote {args.out / 'sweep.md'}")
     return 0
 

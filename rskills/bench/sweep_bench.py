@@ -4,9 +4,10 @@
 Each launcher runs the same 20-job Fig. 9 sweep (4 λ × 5 seeds) into a fresh directory, through the CLI
 (``python -m experiments.run -m``), on ``--workers`` workers, with jobs of each size in ``--sizes``
 (:data:`JOB_SIZES`): ``short`` jobs (2 epochs of 10 + 10 throws, ~1 s each on a quiet machine), whose sweep a fixed
-start-up of a few seconds dominates, and ``long`` ones (5 epochs of 50 + 50 throws, a fifth of a Fig. 9 job), the
-launchers of ``--long-launchers`` only. Rounds alternate the launchers (joblib, ray, …, joblib, ray, …), so that a
-change of the machine's load falls on all of them; each sweep is compared with joblib's of the same round and size.
+start-up of a few seconds dominates, and ``long`` ones (5 epochs of 50 + 50 throws, 550 trials, a fifth of a Fig. 9
+job), the launchers of ``--long-launchers`` only. Rounds alternate the launchers (joblib, ray, …, joblib, ray, …), so
+that a change of the machine's load falls on all of them; each sweep is compared with joblib's of the same round and
+size.
 
 Measured: the sweep's wall time W around the CLI call, and each job's own time T_i (its log's wall clock from start
 to end, :mod:`rskills.figures.sweep_summary`). The launcher's overhead is W − ΣT_i / workers: starting the driver,

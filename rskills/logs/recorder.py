@@ -12,7 +12,6 @@ from pathlib import Path
 from typing import Any, Literal, Self
 
 import numpy as np
-import rerun as rr
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from mcap.well_known import MessageEncoding, SchemaEncoding
 from mcap.writer import CompressionType, Writer
@@ -88,8 +87,8 @@ class Recorder:
     scene : dict, optional
         Static boxes the Rerun view draws (:class:`~rskills.logs.rerun_view.RerunView`).
     view : dict, optional
-        Further options of the Rerun view (``arm``, ``on_trial``: what the caller can draw that the logs cannot,
-        e.g. :func:`rskills.figures.replay.view_options`).
+        Further options of the Rerun view (``arm``, ``on_trial``, ``on_close``: what the caller can draw that the logs
+        cannot, e.g. :func:`rskills.figures.replay.view_options`).
     chunk_size : int
         MCAP chunk size in bytes (smaller: less lost if the run is killed).
     compression : {"lz4", "zstd", "none"}
@@ -130,6 +129,8 @@ class Recorder:
     # ----------------------------------------------------------------- rerun
     def _start_rerun(self, mode: str, experiment: str, seed: int, rrd_path: str | Path | None,
                      address: str, scene: dict | None, view: dict) -> None:
+        import rerun as rr  # here, not at the top: a run without Rerun does not pay its import
+
         rec = rr.RecordingStream("rskills", recording_id=f"{experiment}-seed{seed}")
         try:
             if mode == "live":
@@ -336,9 +337,12 @@ class Recorder:
         finally:
             self._file.close()
             if self._rr is not None:
-                self._view.send_blueprint()
-                self._rr.flush()
-                self._rr.disconnect()
+                try:
+                    self._view.send_blueprint()
+                    self._rr.flush()
+                    self._rr.disconnect()
+                finally:
+                    self._view.close()
 
     def __enter__(self) -> Self:
         return self

@@ -131,4 +131,3 @@ def test_the_ray_launcher_gives_only_a_local_instance_its_ray_settings():
     config.local.system_config = {}
     off = instantiate(config).init_options(None)
     assert "_system_config" not in off and "system_config" not in off  # Ray's own defaults
-

@@ -55,6 +55,9 @@ def final_policy(reader: LogReader):
     exp, learner = config.get("experiment", {}), config.get("learner", {})
     if exp.get("kind") != "striker":
         raise ValueError(f"{reader.path}: not a striker run (experiment.kind is {exp.get('kind')!r})")
+    if exp.get("lengthscale_every"):
+        raise ValueError(f"{reader.path}: its kernels were refitted during the run (experiment.lengthscale_every), "
+                         f"which the log does not hold")
     samples = reader.read("/learner/sample")
     fitted = int(exp["demonstrations"])
     if len(samples) < fitted:
@@ -65,9 +68,6 @@ def final_policy(reader: LogReader):
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
         policy.learn(s.state, s.goal, s.cost)
-    if exp.get("lengthscale_every"):
-        raise ValueError(f"{reader.path}: its kernels were refitted during the run (experiment.lengthscale_every), "
-                         f"which the log does not hold")
     if exp.get("lam_decay") is not None:  # the last epoch's λ of the schedule
         policy.set_lam(lam_at(exp["epochs"], exp["epochs"], learner["lam"], exp["lam_decay"]))
     return policy.learner, bounds

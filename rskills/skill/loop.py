@@ -55,7 +55,7 @@ from rskills.skill.demonstrations import demonstrations
 from rskills.skill.landing import landing_cost
 from rskills.skill.policy import Policy
 from rskills.skill.recording import Thinned
-from rskills.skill.schedule import lam_at
+from rskills.skill.schedule import check_decay, lam_at
 from rskills.skill.state import LaunchState
 from rskills.skill.strike import OUTPUT_DIM, Striker
 
@@ -145,7 +145,7 @@ class LearningLoop:
         if learn_from not in LEARN_FROM:
             raise ValueError(f"learn_from must be one of {list(LEARN_FROM)}, got {learn_from!r}")
         if lam_decay is not None:
-            lam_at(1, 1, 1.0, lam_decay)  # refuses a decay that is not finite and > 0
+            check_decay(lam_decay)
         if lengthscale_every < 0 or lengthscale_samples < 2:
             raise ValueError(f"lengthscale_every must be >= 0 (0: never) and lengthscale_samples >= 2, got "
                              f"{lengthscale_every} and {lengthscale_samples}")

@@ -21,9 +21,9 @@ def lam_at(epoch: int, epochs: int, lam: float, decay: float | None = None) -> f
     ValueError
         For a ``lam`` or ``decay`` that is not finite and > 0, or an epoch outside 0 … epochs.
     """
-    for name, value in (("lam", lam), ("decay", 1.0 if decay is None else decay)):
-        if not (math.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be finite and > 0, got {value}")
+    _check_positive("lam", lam)
+    if decay is not None:
+        check_decay(decay)
     if not 0 <= epoch <= epochs:
         raise ValueError(f"epoch must be in [0, {epochs}], got {epoch}")
     if decay is None or epoch == 0:
@@ -31,3 +31,13 @@ def lam_at(epoch: int, epochs: int, lam: float, decay: float | None = None) -> f
     if epochs == 1:
         return float(lam * decay)
     return float(lam * decay ** ((epoch - 1) / (epochs - 1)))
+
+
+def check_decay(decay: float) -> None:
+    """Raise ValueError unless the schedule's ``decay`` is finite and > 0."""
+    _check_positive("decay", decay)
+
+
+def _check_positive(name: str, value: float) -> None:
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be finite and > 0, got {value}")

@@ -29,6 +29,7 @@ import math
 import os
 import platform
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -138,12 +139,6 @@ def estimate(seconds_per_trial: float, trials_per_job: int, jobs: int, cores: in
     return math.ceil(jobs / cores) * (trials_per_job * seconds_per_trial + overhead_per_job_s)
 
 
-def _median(values: list[float]) -> float:
-    ordered = sorted(values)
-    middle = len(ordered) // 2
-    return ordered[middle] if len(ordered) % 2 else 0.5 * (ordered[middle - 1] + ordered[middle])
-
-
 def vs_joblib(launchers: list[dict[str, Any]], m: dict[str, Any]) -> float | None:
     """``m``'s wall time over joblib's in the same round and size, or None (no such joblib sweep)."""
     base = next((b["wall_s"] for b in launchers
@@ -175,10 +170,11 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
             sweeps = [m for m in launchers if m["launcher"] == name and m.get("size") == size]
             if not sweeps:
                 continue
-            overhead = _median([m["overhead_per_job_s"] for m in sweeps])
+            overhead = statistics.median([m["overhead_per_job_s"] for m in sweeps])
             ratios = [r for r in (vs_joblib(launchers, m) for m in sweeps) if r is not None]
-            ratio = (f"{_median(ratios) - 1:+.1%} | {'yes' if abs(_median(ratios) - 1) <= 0.1 else 'no'}"
-                     if ratios and name != "joblib" else "– | –")
+            middle = statistics.median(ratios) if ratios else None
+            ratio = (f"{middle - 1:+.1%} | {'yes' if abs(middle - 1) <= 0.1 else 'no'}"
+                     if middle is not None and name != "joblib" else "– | –")
             summary.append(f"| {size} | {name} | {len(sweeps)} | {overhead:.2f} | {ratio} |")
     if summary:
         lines += ["", "| size | launcher | rounds | overhead per job, median [s] (goal < 2) | wall vs joblib, median "
@@ -194,12 +190,12 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
         lines += [f"| {r['import_s']:.2f} | {r['start_s']:.2f} | {r['first_tasks_s']:.2f} | {r['shutdown_s']:.2f} | "
                   f"{r['total_s']:.2f} | {r['load_before']:.1f} |" for r in ray_startup]
         if joblib_walls:
-            median = _median(joblib_walls)
+            median = statistics.median(joblib_walls)
             lines += ["", f"10 % of joblib's wall time on the short jobs (median {median:.1f} s) is "
                       f"{0.1 * median:.1f} s."]
     if trial is not None:
         joblib = [m["overhead_per_job_s"] for m in launchers if m["launcher"] == "joblib"]
-        overhead = max(_median(joblib), 0.0) if joblib else 0.0
+        overhead = max(statistics.median(joblib), 0.0) if joblib else 0.0
         lines += ["", f"# A Fig. 9 trial: {trial['seconds_per_trial'] * 1e3:.1f} ms",
                   "", f"One whole Fig. 9 job (`{' '.join(FULL_JOB[1:3])}`): {trial['trials']} trials in "
                   f"{trial['job_seconds']:.1f} s of its own time ({trial['job_wall_s']:.1f} s with the process's "

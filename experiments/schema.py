@@ -27,6 +27,7 @@ from rskills.logs.viewer import DEFAULT_ADDRESS
 from rskills.sim.robots import RobotSpec, get_robot
 from rskills.skill.demonstrations import SELECTIONS
 from rskills.skill.exploration import SparsificationStudy, ToyStudy
+from rskills.skill.features import FEATURES
 from rskills.skill.imitation import (
     ControllerSettings,
     DMPSettings,
@@ -37,6 +38,7 @@ from rskills.skill.imitation import (
 )
 from rskills.skill.loop import EVALUATIONS, LEARN_FROM
 from rskills.skill.policy import KERNELS, SPARSIFICATIONS
+from rskills.skill.prior import PRIORS
 from rskills.skill.state import GATES, TrackerSettings
 from rskills.skill.tracking import TrackingStudy
 
@@ -63,6 +65,10 @@ StateSource = choices("StateSource", ("launch", "ekf"))
 """``experiment.state_source`` of the striker (``experiments.striker.SOURCES``)."""
 Kernel = choices("Kernel", KERNELS)
 """``experiment.kernel`` of the striker (``rskills.skill.policy.KERNELS``)."""
+Features = choices("Features", FEATURES)
+"""``experiment.features`` of the striker: what CrKR regresses on (``rskills.skill.features.FEATURES``)."""
+PriorMean = choices("PriorMean", PRIORS)
+"""``experiment.prior_mean`` of the striker: CrKR's prior mean (``rskills.skill.prior.PRIORS``)."""
 DemoSelection = choices("DemoSelection", SELECTIONS)
 """``experiment.demo_selection`` of the striker (``rskills.skill.demonstrations.SELECTIONS``)."""
 Evaluation = choices("Evaluation", EVALUATIONS)
@@ -390,11 +396,14 @@ class StrikerExperiment:
     likelihood (eq. 6–7) every that many epochs on at most ``lengthscale_samples`` samples. None of the three is on in
     any experiment: each was measured on validation and not adopted (README, "The protocol"). ``kernel``: "thesis"
     (one SE-ARD kernel per output, the thesis code's hyper-parameters) or "launch" (one shared kernel, unit
-    variance, length-scales = the launch distribution's ranges). ``t_hit_max`` bounds ``t_hit`` [s] from above; the
-    lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate after the ball's
-    first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and tracked by the EKF
-    (``tracker`` group, gate ``tracker_gate``): see
-    :mod:`rskills.skill.state`.
+    variance, length-scales = the launch distribution's ranges). ``features`` "state": CrKR regresses on the decided
+    state ``[p, v]`` (the thesis); "arrival": on the ball model's prediction of where, when and how fast the ball
+    reaches the hitting plane, the kernels rescaled to it (:mod:`rskills.skill.features`). ``prior_mean`` "zero":
+    CrKR's mean falls to zero away from its samples (the thesis); "arrival": CrKR learns the residual from the
+    scripted striker's goal for the predicted arrival (:mod:`rskills.skill.prior`). ``t_hit_max`` bounds ``t_hit``
+    [s] from above; the lower bound is ``swing_duration``. ``state_source`` "ekf" decides on the tracker's estimate
+    after the ball's first ``decision_time`` s, seen by the motion capture with the ``mocap_*`` settings and tracked
+    by the EKF (``tracker`` group, gate ``tracker_gate``): see :mod:`rskills.skill.state`.
     """
 
     name: str = MISSING
@@ -427,6 +436,8 @@ class StrikerExperiment:
     mocap_dropout_rate: float = ranged(0.0, ge=0.0, lt=1.0)
     tracker_gate: Gate = Gate.chi2
     kernel: Kernel = Kernel.thesis
+    features: Features = Features.state  # CrKR's inputs: the state [p, v], or its predicted arrival at the hit
+    prior_mean: PriorMean = PriorMean.zero  # CrKR's prior mean: zero, or the scripted goal for the predicted arrival
     record_last_epoch: bool = True  # record the executed trials of the last epoch's test set
     record_trials: int = ranged(0, ge=0, why="record every n-th trial; 0: none")
     record_every: int = ranged(1, ge=1, why="keep every k-th sample of a recorded trajectory")

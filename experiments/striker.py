@@ -48,7 +48,7 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
     backend = composer_striker if exp.backend == "composer" else Striker
     striker = backend(robot, exp.swing_duration)
     bounds = output_bounds(exp.swing_duration, exp.t_hit_max, source.decision_time, robot)
-    policy = Policy.from_config(exp, learner, bounds)
+    policy = Policy.from_config(exp, learner, bounds, striker.kinematics, source.decision_time)
     loop = LearningLoop(policy=policy, robot=robot, state_source=source, striker=striker, rng=rng,
                         train_throws=exp.train_throws, test_throws=exp.test_throws, evaluation=exp.evaluation,
                         final_throws=exp.final_throws if exp.evaluation == "test" else 0,

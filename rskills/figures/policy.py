@@ -24,6 +24,8 @@ from rskills.figures.scene import Scene, robot_from_config
 from rskills.logs import LogReader
 from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
+from rskills.sim.scripted import Kinematics
+from rskills.sim.simulator import Simulator
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.skill.policy import Policy
 from rskills.skill.schedule import lam_at
@@ -41,9 +43,9 @@ TABLE = Table(height=world.TABLE_HEIGHT,
 """The table the ball bounces on, in the world frame (the launch state's)."""
 
 
-def final_policy(reader: LogReader):
-    """The run's last CrKR policy (module docstring) and its output bounds (13, 2): its samples, and with a λ
-    schedule (``experiment.lam_decay``) the last epoch's λ.
+def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
+    """The run's last policy (module docstring) and its output bounds (13, 2): its samples, and with a λ schedule
+    (``experiment.lam_decay``) the last epoch's λ.
 
     Raises
     ------
@@ -62,15 +64,19 @@ def final_policy(reader: LogReader):
     fitted = int(exp["demonstrations"])
     if len(samples) < fitted:
         raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
-    bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time_of(exp), robot_from_config(config))
-    policy = Policy.from_config(exp, learner, bounds)
+    robot = robot_from_config(config)
+    bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time_of(exp), robot)
+    kinematics = None
+    if exp.get("prior_mean", "zero") != "zero":  # the prior's inverse kinematics
+        kinematics = Kinematics(Simulator(robot=robot).model, robot)
+    policy = Policy.from_config(exp, learner, bounds, kinematics, decision_time_of(exp))
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
         policy.learn(s.state, s.goal, s.cost)
     if exp.get("lam_decay") is not None:  # the last epoch's λ of the schedule
         policy.set_lam(lam_at(exp["epochs"], exp["epochs"], learner["lam"], exp["lam_decay"]))
-    return policy.learner, bounds
+    return policy, bounds
 
 
 def sweep_states(dim: int, n: int = POINTS) -> np.ndarray:
@@ -94,11 +100,11 @@ def ball_at(state: np.ndarray, t: float) -> np.ndarray:
     return states[-1, :3]
 
 
-def policy_sweep(learner, bounds: np.ndarray, scene: Scene, dim: int, n: int = POINTS) -> dict[str, np.ndarray]:
+def policy_sweep(policy: Policy, bounds: np.ndarray, scene: Scene, dim: int, n: int = POINTS) -> dict[str, np.ndarray]:
     """For the swept states (n, 6): ``value`` (n,), ``paddle`` (n, 3) [m], ``paddle_std`` (n, 3) [m], ``ball``
     (n, 3) [m] and ``t_hit`` (n,) [s]."""
     states = sweep_states(dim, n)
-    mean, var = learner.predict(states, return_var=True)
+    mean, var = policy.predict(states, return_var=True)
     goals = np.clip(mean, bounds[:, 0], bounds[:, 1])
     paddle, std = zip(*(paddle_at_goal(scene, g[:6], v[:6]) for g, v in zip(goals, var)))
     ball = [ball_at(s, g[T_HIT]) for s, g in zip(states, goals)]
@@ -108,11 +114,11 @@ def policy_sweep(learner, bounds: np.ndarray, scene: Scene, dim: int, n: int = P
 
 def draw(readers: list[LogReader]) -> Figure:
     reader = readers[0]
-    learner, bounds = final_policy(reader)
+    policy, bounds = final_policy(reader)
     scene = Scene.from_config(reader.config())
     fig, axes = plt.subplots(3, len(SWEPT), figsize=(4.2 * len(SWEPT), 7.5), sharex="col", squeeze=False)
     for col, (dim, label) in enumerate(SWEPT):
-        sweep = policy_sweep(learner, bounds, scene, dim)
+        sweep = policy_sweep(policy, bounds, scene, dim)
         v = sweep["value"]
         for row, axis in enumerate("xyz"):
             ax = axes[row, col]

@@ -4,8 +4,12 @@
 :meth:`Policy.explore` draws γ from CrKR (truncated to the bounds), :meth:`Policy.act` plays the mean clipped to
 the bounds (the mean of zero-mean kernel regression can leave them), :meth:`Policy.learn` adds a sample. With an
 ``arrival_window``, both keep ``t_hit`` within that window of the ball's predicted arrival at the hitting plane
-(:mod:`rskills.skill.arrival`). Between epochs the loop may change CrKR's λ (:meth:`Policy.set_lam`) and refit its
-kernels' length-scales by marginal likelihood on the samples it regresses on (:meth:`Policy.fit_lengthscales`).
+(:mod:`rskills.skill.arrival`). With ``features="arrival"``, CrKR regresses on the ball model's prediction of the
+ball's arrival at the hitting plane rather than on the state (:mod:`rskills.skill.features`); every method still
+takes the state. With a ``prior`` (:class:`rskills.skill.prior.ArrivalPrior`), CrKR learns the residual of the goal
+from that prior mean, which the policy adds back (a departure from the thesis's zero prior mean). Between epochs
+the loop may change CrKR's λ (:meth:`Policy.set_lam`) and refit its kernels' length-scales by marginal likelihood
+on the samples it regresses on (:meth:`Policy.fit_lengthscales`).
 """
 
 from __future__ import annotations
@@ -20,6 +24,8 @@ from rskills.learning.kernels import thesis_table_tennis_kernels
 from rskills.learning.sparsification import SCHEMES
 from rskills.sim.thrower import LAUNCH_HIGH, LAUNCH_LOW
 from rskills.skill.arrival import arrival_bounds
+from rskills.skill.features import FEATURES, arrival_features, arrival_kernels
+from rskills.skill.prior import ArrivalPrior
 
 KERNELS = ("thesis", "launch")
 """The kernel choices (:func:`kernels`)."""
@@ -27,14 +33,19 @@ SPARSIFICATIONS = ("none", *SCHEMES)
 """``"none"`` or one of :data:`rskills.learning.sparsification.SCHEMES`."""
 
 
-def kernels(kind: str):
-    """The CrKR kernels: "thesis" (the thesis code's 13 SE-ARD) or "launch" (one shared SE-ARD on the launch box).
+def kernels(kind: str, features: str = "state"):
+    """The CrKR kernels on ``features`` (:data:`FEATURES`): on the state, "thesis" (the thesis code's 13 SE-ARD) or
+    "launch" (one shared SE-ARD on the launch box); on the arrival, :func:`arrival_kernels` ``kind``.
 
     Raises
     ------
     ValueError
-        For another ``kind``.
+        For another ``kind`` or ``features``.
     """
+    if features not in FEATURES:
+        raise ValueError(f"features must be one of {list(FEATURES)}, got {features!r}")
+    if features == "arrival":
+        return arrival_kernels(kind)
     if kind == "thesis":
         return thesis_table_tennis_kernels()
     if kind == "launch":
@@ -54,32 +65,77 @@ class Policy:
         Lower and upper bound of every output.
     arrival_window : float
         [s]; > 0 bounds ``t_hit`` to the ball's predicted arrival ± this (:func:`arrival_bounds`); 0: not.
+    features : {"state", "arrival"}
+        What the learner regresses on (:data:`FEATURES`); its kernels must be for these inputs.
+    prior : callable, optional
+        ``prior(state) -> (G,)`` goal, CrKR's prior mean (NaN if unknown); None: zero (the thesis).
     """
 
-    def __init__(self, learner, bounds: np.ndarray, arrival_window: float = 0.0) -> None:
+    def __init__(self, learner, bounds: np.ndarray, arrival_window: float = 0.0, features: str = "state",
+                 prior=None) -> None:
         if not arrival_window >= 0:
             raise ValueError(f"arrival_window must be >= 0 s (0: t_hit within the output bounds only), got "
                              f"{arrival_window}")
+        if features not in FEATURES:
+            raise ValueError(f"features must be one of {list(FEATURES)}, got {features!r}")
         self.learner = learner
         self.bounds = np.asarray(bounds, dtype=float)
         self.arrival_window = float(arrival_window)
+        self.features, self.prior = features, prior
+        self._last = (None, None, None)  # the last state, its inputs and prior: act/explore and learn share them
 
     @classmethod
     def crkr(cls, bounds: np.ndarray, *, kernel: str = "thesis", lam: float = 0.01, variance: str = "thesis",
-             sparsification: str = "anms", budget: int = 500, arrival_window: float = 0.0) -> Policy:
-        """CrKR (Algorithm 1) on ``bounds`` with :func:`kernels` ``kernel``, sparsified (Algorithm 2) unless
-        ``sparsification`` is "none"."""
-        crkr = CrKR(kernels(kernel), lam=lam, variance=variance, bounds=bounds)
+             sparsification: str = "anms", budget: int = 500, arrival_window: float = 0.0,
+             features: str = "state", prior=None) -> Policy:
+        """CrKR (Algorithm 1) on ``bounds`` with :func:`kernels` ``kernel`` on ``features``, sparsified (Algorithm 2)
+        unless ``sparsification`` is "none"; ``prior`` its prior mean (the class docstring)."""
+        crkr = CrKR(kernels(kernel, features), lam=lam, variance=variance, bounds=bounds)
         learner = crkr if sparsification == "none" else SparseCrKR(crkr, budget, sparsification)
-        return cls(learner, bounds, arrival_window)
+        return cls(learner, bounds, arrival_window, features, prior)
 
     @classmethod
-    def from_config(cls, experiment: Mapping, learner: Mapping, bounds: np.ndarray) -> Policy:
+    def from_config(cls, experiment: Mapping, learner: Mapping, bounds: np.ndarray, kinematics=None,
+                    decision_time: float = 0.0) -> Policy:
         """:meth:`crkr` as a run's ``experiment`` and ``learner`` config sections ask (a composed config or the one
-        a log holds; a log from before ``arrival_window`` existed has none)."""
+        a log holds; a log from before ``arrival_window``, ``features`` or ``prior_mean`` existed has none); the
+        arrival prior needs the arm's ``kinematics`` and the run's ``decision_time`` [s]."""
+        prior = None
+        if experiment.get("prior_mean", "zero") == "arrival":
+            if kinematics is None:
+                raise ValueError("experiment.prior_mean=arrival needs the arm's kinematics")
+            prior = ArrivalPrior(kinematics, decision_time)
         return cls.crkr(bounds, kernel=experiment["kernel"], lam=learner["lam"], variance=learner["variance"],
                         sparsification=learner["sparsification"], budget=learner["budget"],
-                        arrival_window=experiment.get("arrival_window", 0.0))
+                        arrival_window=experiment.get("arrival_window", 0.0),
+                        features=experiment.get("features", "state"), prior=prior)
+
+    def _of(self, state) -> tuple[np.ndarray, np.ndarray]:
+        """``state``'s learner inputs and prior mean (module docstring), the last state's cached."""
+        state = np.asarray(state, dtype=float)
+        last, inputs, prior = self._last
+        if last is None or not np.array_equal(last, state):
+            inputs = state if self.features == "state" else arrival_features(state)
+            prior = np.zeros(len(self.bounds)) if self.prior is None else np.asarray(self.prior(state), dtype=float)
+            self._last = (state.copy(), inputs, prior)
+        return inputs, prior
+
+    def inputs(self, state) -> np.ndarray:
+        """What the learner regresses on for ``state`` (6,): the state itself or its arrival features (6,), NaN if
+        the ball does not reach the hitting plane."""
+        return self._of(state)[0]
+
+    def prior_mean(self, state) -> np.ndarray:
+        """The prior mean goal (G,) at ``state``: zero, or the ``prior``'s (NaN if unknown)."""
+        return self._of(state)[1]
+
+    def predict(self, states, return_var: bool = False):
+        """The unclipped mean goal (prior + learner) at ``states`` (m, 6), (m, G), and with ``return_var`` the
+        learner's variance (m, G)."""
+        inputs = np.array([self.inputs(s) for s in states])
+        priors = np.array([self.prior_mean(s) for s in states])
+        mean, var = self.learner.predict(inputs, return_var=True)
+        return (priors + mean, var) if return_var else priors + mean
 
     def bounds_at(self, state, decision_time: float = 0.0) -> np.ndarray:
         """The output bounds (G, 2) for ``state`` decided at ``decision_time`` [s since the launch]."""
@@ -89,24 +145,36 @@ class Policy:
 
     def fit(self, states, goals, costs) -> Policy:
         """Fit the learner to ``states`` (n, d), ``goals`` (n, G), ``costs`` (n,). Returns self."""
-        self.learner.fit(np.array(states), np.array(goals), np.array(costs))
+        inputs = np.array([self.inputs(s) for s in states]).reshape(len(states), -1)
+        residuals = np.array(goals) - np.array([self.prior_mean(s) for s in states]).reshape(len(states), -1)
+        self.learner.fit(inputs, residuals, np.array(costs))
         return self
 
     def learn(self, state, goal, cost: float) -> None:
         """Add one sample."""
-        self.learner.add(state, goal, cost)
+        inputs, prior = self._of(state)
+        self.learner.add(inputs, np.asarray(goal, dtype=float) - prior, cost)
 
     def act(self, state, decision_time: float = 0.0) -> np.ndarray:
-        """The mean goal for ``state``, clipped to the bounds (:meth:`bounds_at`), (G,)."""
+        """The mean goal for ``state``, clipped to the bounds (:meth:`bounds_at`), (G,); NaN if the features are
+        unknown (the ball does not reach the hitting plane: the striker finds no swing)."""
+        inputs, prior = self._of(state)
+        if not (np.all(np.isfinite(inputs)) and np.all(np.isfinite(prior))):
+            return np.full(len(self.bounds), np.nan)
         bounds = self.bounds_at(state, decision_time)
-        return np.clip(self.learner.predict(state), bounds[:, 0], bounds[:, 1])
+        return np.clip(prior + self.learner.predict(inputs), bounds[:, 0], bounds[:, 1])
 
     def explore(self, state, rng: np.random.Generator, decision_time: float = 0.0) -> np.ndarray:
         """A goal drawn from CrKR's predictive distribution at ``state`` (truncated to the bounds,
-        :meth:`bounds_at`), (G,)."""
+        :meth:`bounds_at`), (G,); NaN as :meth:`act`'s."""
+        inputs, prior = self._of(state)
+        if not (np.all(np.isfinite(inputs)) and np.all(np.isfinite(prior))):
+            return np.full(len(self.bounds), np.nan)
+        if self.prior is not None:  # the residual's draw, within the bounds shifted by the prior
+            return prior + self.learner.sample(inputs, rng, self.bounds_at(state, decision_time) - prior[:, None])
         if self.arrival_window > 0:
-            return self.learner.sample(state, rng, self.bounds_at(state, decision_time))
-        return self.learner.sample(state, rng)
+            return self.learner.sample(inputs, rng, self.bounds_at(state, decision_time))
+        return self.learner.sample(inputs, rng)
 
     @property
     def regressor(self) -> CrKR:

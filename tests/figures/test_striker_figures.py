@@ -65,14 +65,13 @@ def test_a_trial_video_is_an_mp4_of_the_rendered_frames(play_run, tmp_path):
 
 
 def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run):
-    learner, bounds = policy.final_policy(play_run)
+    final, bounds = policy.final_policy(play_run)
     last = [r for r in play_run.trials() if r.outcome["test"] and r.outcome["epoch"] == 1]
     for record in last:
-        np.testing.assert_allclose(np.clip(learner.predict(record.outcome["state"]), bounds[:, 0], bounds[:, 1]),
-                                   record.outcome["goal"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)
     figure = FIGURES["policy"].draw([play_run])
     assert len(figure.axes) == 3 * len(policy.SWEPT)
-    sweep = policy.policy_sweep(learner, bounds, Scene.from_config(play_run.config()), 0, n=5)
+    sweep = policy.policy_sweep(final, bounds, Scene.from_config(play_run.config()), 0, n=5)
     assert np.all(sweep["paddle_std"] >= 0) and np.all(np.diff(sweep["value"]) > 0)
 
 
@@ -165,9 +164,8 @@ def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
     reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=2", "experiment.train_throws=3",
                  "experiment.test_throws=3", "experiment.demonstrations=2", "experiment.lam_decay=0.1",
                  "learner.lam=1.0", "experiment.record_trials=0", "logging.rerun=off")
-    learner, bounds = policy.final_policy(reader)
-    assert learner.crkr.lam == pytest.approx(0.1)
+    final, bounds = policy.final_policy(reader)
+    assert final.regressor.lam == pytest.approx(0.1)
     last = [r for r in reader.trials() if r.outcome["test"] and r.outcome["epoch"] == 2]
     for record in last:  # the goals the last test set played (with the first epoch's λ they would differ)
-        np.testing.assert_allclose(np.clip(learner.predict(record.outcome["state"]), bounds[:, 0], bounds[:, 1]),
-                                   record.outcome["goal"], rtol=0, atol=1e-9)
+        np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)

@@ -199,7 +199,7 @@ class CrKR:
         self._G: int | None = next(iter(sizes.values()), None)
         if self._G is not None and self._G < 1:
             raise ValueError(f"the number of outputs must be >= 1, got {self._G}")
-        dims = {getattr(kernel, "input_dim", None) for kernel in self.kernels} - {None}
+        dims = {kernel.input_dim for kernel in self.kernels} - {None}
         if len(dims) > 1:
             raise ValueError(f"the kernels have different input dimensions: {sorted(dims)}")
         self._d: int | None = dims.pop() if dims else None
@@ -297,7 +297,7 @@ class CrKR:
             kernels = (kernels,) if isinstance(kernels, Kernel) else tuple(kernels)
             if len(kernels) != len(self.kernels) or not all(isinstance(k, Kernel) for k in kernels):
                 raise ValueError(f"retune needs {len(self.kernels)} Kernel(s), as the CrKR has, got {len(kernels)}")
-            dims = {getattr(kernel, "input_dim", None) for kernel in kernels} - {None}
+            dims = {kernel.input_dim for kernel in kernels} - {None}
             if dims and dims != {self._d} and self._d is not None:
                 raise ValueError(f"the new kernels' input dimensions {sorted(dims)} differ from the states' {self._d}")
         lam = self.lam if lam is None else positive("lam", lam)

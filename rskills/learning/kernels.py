@@ -45,6 +45,11 @@ class Kernel(ABC):
         """``K = k(A, A)`` (n, n) and ``∂K/∂theta`` (p, n, n)."""
 
     @property
+    def input_dim(self) -> int | None:
+        """Input dimension D the kernel is defined for, or None if it takes inputs of any dimension."""
+        return None
+
+    @property
     def n_params(self) -> int:
         """Number p of hyper-parameters."""
         return int(self.theta.size)

@@ -129,6 +129,9 @@ def test_retune_equals_a_fresh_fit_with_the_new_kernels_and_lambda(kernels):
         model.retune(lam=0.0)
     with pytest.raises(ValueError, match="Kernel"):
         model.retune([SHARED] * (len(model.kernels) + 1))
+    wider = SEARD(1.0, np.ones(S.shape[1] + 1))
+    with pytest.raises(ValueError, match="input dimensions"):
+        model.retune([wider] * len(model.kernels))
 
 
 @pytest.mark.parametrize("kernels", [SHARED, PER_OUTPUT], ids=["shared", "per-output"])

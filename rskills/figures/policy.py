@@ -42,8 +42,8 @@ TABLE = Table(height=world.TABLE_HEIGHT,
 
 
 def final_policy(reader: LogReader):
-    """The run's last CrKR policy (module docstring) and its output bounds (13, 2): its samples, and with a λ
-    schedule (``experiment.lam_decay``) the last epoch's λ.
+    """The run's last CrKR policy (module docstring) and its output bounds (13, 2): its samples, and the λ of its last
+    logged epoch (:func:`last_epoch_lam`; a λ schedule, ``experiment.lam_decay``, changes it per epoch).
 
     Raises
     ------
@@ -64,13 +64,28 @@ def final_policy(reader: LogReader):
         raise ValueError(f"{reader.path}: {len(samples)} learner samples, fewer than the {fitted} demonstrations")
     bounds = output_bounds(exp["swing_duration"], exp["t_hit_max"], decision_time_of(exp), robot_from_config(config))
     policy = Policy.from_config(exp, learner, bounds)
+    lam = last_epoch_lam(reader)
+    if lam is not None:  # a λ schedule's last λ; set before the samples, which are then factored once
+        policy.set_lam(lam)
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
         policy.learn(s.state, s.goal, s.cost)
-    if exp.get("lam_decay") is not None:  # the last epoch's λ of the schedule
-        policy.set_lam(lam_at(exp["epochs"], exp["epochs"], learner["lam"], exp["lam_decay"]))
     return policy.learner, bounds
+
+
+def last_epoch_lam(reader: LogReader) -> float | None:
+    """CrKR's λ in the run's last logged epoch (the ``/epoch`` record's ``lam``), or None if no epoch logged it
+    (a log written before ``lam`` was logged; its λ is the config's unless it had a schedule, which such a log's
+    figure recomputes with :func:`rskills.skill.schedule.lam_at`)."""
+    config = reader.config()
+    epochs = reader.read("/epoch") if "/epoch" in reader.topics() else []
+    if epochs and "lam" in epochs[-1].values:
+        return float(epochs[-1].values["lam"])
+    exp = config.get("experiment", {})
+    if exp.get("lam_decay") is not None:
+        return lam_at(exp["epochs"], exp["epochs"], config["learner"]["lam"], exp["lam_decay"])
+    return None
 
 
 def sweep_states(dim: int, n: int = POINTS) -> np.ndarray:

@@ -25,7 +25,8 @@ Topics written:
   tracker had no estimate, when the goal is NaN and the trial infeasible);
 - ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_return_rate`` (successes
   landing on the far half, :mod:`rskills.sim.referee`), ``test_cost``, ``test_infeasible_rate``,
-  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``seconds_per_trial``,
+  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``lam`` (CrKR's λ in the epoch),
+  ``seconds_per_trial``,
   ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials); the
   ``test_*`` rates are the evaluation set's (a validation run's config says ``evaluation: validation``);
 - ``/final`` — once, after the last epoch (time = the last epoch + 1), if ``final_throws``: ``final_hit_rate``,
@@ -200,13 +201,13 @@ class LearningLoop:
                                                resumed.state["epoch"] + 1)
             states, goals = list(resumed.arrays["states"]), list(resumed.arrays["goals"])
             costs = [float(c) for c in resumed.arrays["costs"]]
+            if self.lam_decay is not None:  # before the samples, which are then factored once
+                policy.set_lam(lam_at(first_epoch - 1, epochs, self.lam, self.lam_decay))
             policy.fit(states[:fitted], goals[:fitted], costs[:fitted])
             for s, g, c in zip(states[fitted:], goals[fitted:], costs[fitted:], strict=True):
                 policy.learn(s, g, c)
             if "lengthscales" in resumed.state:
                 policy.set_lengthscales(resumed.state["lengthscales"])
-            if self.lam_decay is not None:
-                policy.set_lam(lam_at(first_epoch - 1, epochs, self.lam, self.lam_decay))
         tests = list(zip(*throw_set(self.evaluation, self.test_throws), strict=True))
         schedule = range(first_epoch, epochs + 1)
         for epoch in self.progress(schedule, len(schedule)):
@@ -313,6 +314,7 @@ def epoch_metrics(epoch: int, train: list, test: list, errors: list, policy: Pol
         values.update({f"train_{key}": rates[key] for key in ("hit_rate", "success_rate")})
     values["samples"] = policy.samples
     values["regressed_on"] = policy.regressed_on
+    values["lam"] = policy.regressor.lam
     values["seconds_per_trial"] = seconds
     errors = np.array(errors).reshape(-1, STATE_DIM)
     errors = errors[np.all(np.isfinite(errors), axis=1)]

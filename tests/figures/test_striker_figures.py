@@ -9,6 +9,7 @@ from rskills.figures import fig1, policy, video
 from rskills.figures.registry import FIGURES
 from rskills.figures.scene import Camera, Scene, trial_frames
 from rskills.figures.trials import last_test_trial, pick_trial, recorded_indices, recorded_trial
+from rskills.skill.schedule import lam_at
 
 
 def test_a_recorded_trial_is_read_back_from_its_records(play_run):
@@ -167,6 +168,9 @@ def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
                  "learner.lam=1.0", "experiment.record_trials=0", "logging.rerun=off")
     learner, bounds = policy.final_policy(reader)
     assert learner.crkr.lam == pytest.approx(0.1)
+    logged = [r.values["lam"] for r in reader.read("/epoch")]  # each epoch's λ, the figure's source
+    np.testing.assert_allclose(logged, [lam_at(epoch, 2, 1.0, 0.1) for epoch in range(3)], rtol=1e-12)
+    assert logged[0] == pytest.approx(1.0) and logged[-1] == pytest.approx(0.1)
     last = [r for r in reader.trials() if r.outcome["test"] and r.outcome["epoch"] == 2]
     for record in last:  # the goals the last test set played (with the first epoch's λ they would differ)
         np.testing.assert_allclose(np.clip(learner.predict(record.outcome["state"]), bounds[:, 0], bounds[:, 1]),

@@ -27,6 +27,12 @@ from rskills.skill.state import ROBOT_TO_WORLD, decision_time_of, tracker_factor
 SOURCES = ("launch", "ekf")
 """The choices of ``experiment.state_source``."""
 
+LOOP_SETTINGS = ("train_throws", "test_throws", "evaluation", "learn_from", "failure_cost", "landing_weight",
+                 "landing_width", "lam_decay", "lengthscale_every", "lengthscale_samples", "demonstrations",
+                 "demo_selection", "demo_pool", "record_trials", "record_last_epoch", "record_every")
+"""The ``experiment`` keys passed to :class:`rskills.skill.LearningLoop` as its keyword arguments of the same name
+(``final_throws`` too, but 0 for a validation run)."""
+
 
 def state_source(cfg: DictConfig, seed: np.random.SeedSequence):
     """The run's state source (the config validated by :mod:`experiments.validate`); the motion capture's noise
@@ -50,13 +56,7 @@ def run(cfg: DictConfig, rec, rng: np.random.Generator, checkpoint: RunDirectory
     bounds = output_bounds(exp.swing_duration, exp.t_hit_max, source.decision_time, robot)
     policy = Policy.from_config(exp, learner, bounds)
     loop = LearningLoop(policy=policy, robot=robot, state_source=source, striker=striker, rng=rng,
-                        train_throws=exp.train_throws, test_throws=exp.test_throws, evaluation=exp.evaluation,
-                        final_throws=exp.final_throws if exp.evaluation == "test" else 0,
-                        learn_from=exp.learn_from, failure_cost=exp.failure_cost,
-                        landing_weight=exp.landing_weight, landing_width=exp.landing_width, lam_decay=exp.lam_decay,
-                        lengthscale_every=exp.lengthscale_every, lengthscale_samples=exp.lengthscale_samples,
-                        demonstrations=exp.demonstrations, demo_selection=exp.demo_selection,
-                        demo_pool=exp.demo_pool, record_trials=exp.record_trials,
-                        record_last_epoch=exp.record_last_epoch, record_every=exp.record_every, name=exp.name,
-                        progress=lambda items, total: progress(items, exp.name, cfg.logging.progress, total))
+                        final_throws=exp.final_throws if exp.evaluation == "test" else 0, name=exp.name,
+                        progress=lambda items, total: progress(items, exp.name, cfg.logging.progress, total),
+                        **{key: exp[key] for key in LOOP_SETTINGS})
     loop.run(exp.epochs, rec, checkpoint)

@@ -203,3 +203,19 @@ def test_spread_order_puts_the_centre_first_and_then_always_the_farthest_throw()
     spread, drawn = (np.min([np.linalg.norm(z[a] - z[b]) for a in idx for b in idx if a < b])
                      for idx in (order[:5], np.arange(5)))
     assert spread > drawn  # the five demonstrated throws lie farther apart than five as drawn
+
+
+def test_the_loop_settings_are_the_schemas_keys_and_the_loops_keywords():
+    import dataclasses
+    import inspect
+
+    from experiments.schema import StrikerExperiment
+    from experiments.striker import LOOP_SETTINGS
+    from rskills.skill import LearningLoop
+
+    keywords = inspect.signature(LearningLoop).parameters
+    fields = {field.name for field in dataclasses.fields(StrikerExperiment)}
+    assert set(LOOP_SETTINGS) <= set(keywords) & fields
+    # every loop keyword the schema also has is passed: final_throws and name by hand, the state source and the
+    # striker (with its swing duration) built from theirs
+    assert set(keywords) & fields - set(LOOP_SETTINGS) == {"final_throws", "name", "state_source", "swing_duration"}

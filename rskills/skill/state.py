@@ -113,6 +113,14 @@ def world_state(state: np.ndarray, robot_to_world: RigidTransform = ROBOT_TO_WOR
                           axis=-1)
 
 
+def world_covariance(covariance: np.ndarray, robot_to_world: RigidTransform = ROBOT_TO_WORLD) -> np.ndarray:
+    """Covariances (6, 6) or (K, 6, 6) of ball states ``[p, v]`` from the robot frame to the world frame:
+    ``J P Jᵀ`` with ``J = diag(R, R)``, the Jacobian of :func:`world_state` (a translation moves no covariance)."""
+    covariance = np.asarray(covariance, dtype=float)
+    jacobian = np.kron(np.eye(2), robot_to_world.rotation)
+    return jacobian @ covariance @ jacobian.T
+
+
 @dataclass(frozen=True)
 class Decision:
     """The state a policy decides on.

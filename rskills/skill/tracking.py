@@ -25,7 +25,7 @@ from rskills.perception.offline import track_offline
 from rskills.sim.flight import fly_ball, in_play
 from rskills.sim.simulator import Simulator
 from rskills.sim.thrower import Thrower
-from rskills.skill.state import ROBOT_TO_WORLD, TrackerSettings, tracker_factory, world_state
+from rskills.skill.state import ROBOT_TO_WORLD, TrackerSettings, tracker_factory, world_covariance, world_state
 
 log = logging.getLogger(__name__)
 
@@ -75,8 +75,8 @@ def evaluate(flight: Flight, recording, result, steps: int) -> dict:
 
 
 def record_throw(rec, flight: Flight, recording, result, steps: int, record_paths: bool) -> None:
-    """Write one tracked throw (truth, measurements, estimates, ``/tracking/frames``) in the world frame (the
-    estimates' covariances as the tracker's: :data:`ROBOT_TO_WORLD` only translates)."""
+    """Write one tracked throw (truth, measurements, estimates with their covariances, ``/tracking/frames``) in the
+    world frame."""
     to_world = ROBOT_TO_WORLD.apply
     for t, p, v in zip(flight.times, flight.positions, flight.velocities):
         rec.ball_truth(float(t), p, v)
@@ -86,7 +86,7 @@ def record_throw(rec, flight: Flight, recording, result, steps: int, record_path
             rec.measurement(float(t), measured[i])
         if result.has_estimate[i]:
             path = result.paths[i] if record_paths else None
-            rec.estimate(float(t), world_state(result.states[i]), result.covariances[i],
+            rec.estimate(float(t), world_state(result.states[i]), world_covariance(result.covariances[i]),
                          None if path is None else path[0], None if path is None else to_world(path[1]))
     predictions = result.predictions
     predicted = to_world(np.nan_to_num(predictions))

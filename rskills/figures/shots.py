@@ -5,9 +5,10 @@
 (:mod:`rskills.figures.replay`; or takes an ``.rrd``), compacts the recording (``rerun rrd optimize``: a few hundred
 chunks rather than thousands, which the web viewer loads far faster), serves it with ``rerun --serve-web --bind
 127.0.0.1``, opens the viewer in headless Chromium (a system package, :data:`INSTALL`; WebGL through SwiftShader on
-the CPU) with a fresh profile, waits until the viewer has drawn the recording (:func:`has_content` in the layout's 3D
-view region, and shots alike), and saves a screenshot. Chromium is driven through its DevTools protocol
-(``--remote-debugging-port``, the ``websockets`` client). ``--check`` only checks that Chromium is installed.
+the CPU) with a fresh profile, waits until the viewer has drawn the recording (:func:`has_content` in each of the
+layout's regions: its 3D view, and a striker run's joint curves; and shots alike), and saves a screenshot. Chromium
+is driven through its DevTools protocol (``--remote-debugging-port``, the ``websockets`` client). ``--check`` only
+checks that Chromium is installed.
 """
 
 from __future__ import annotations
@@ -41,13 +42,15 @@ CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--use-angle=sw
                   "--disable-sync", "--no-first-run", "--hide-scrollbars")
 WINDOW = (1440, 900)
 """Browser window [px], width and height."""
-LAYOUTS = {"striker": (0.42, 0.06, 1.0, 0.45), "trial": (0.42, 0.06, 1.0, 0.95), "tracking": (0.05, 0.06, 0.95, 0.9),
-           "imitation": (0.0, 0.05, 1.0, 0.95)}
-"""Where the 3D view (and the camera beside it) sits in a replay's layout, (left, top, right, bottom) as fractions of
-the window: a striker run's (joint panels on the left, the learning curve under the 3D view), one trial's on its own
-timeline (no learning curve: the 3D view is as tall as the window), a tracked throw's (the 3D view alone); an
-imitation run has no 3D view, so the whole page."""
-VIEW_3D = LAYOUTS["striker"]
+JOINT_PLOT = (0.10, 0.08, 0.40, 0.32)
+"""The angle panel's plot area in a striker run's layout (right of its legend, which a loading viewer draws too)."""
+LAYOUTS = {"striker": ((0.42, 0.06, 0.76, 0.45), JOINT_PLOT), "trial": ((0.42, 0.06, 0.76, 0.95), JOINT_PLOT),
+           "tracking": ((0.05, 0.06, 0.95, 0.9),), "imitation": ((0.0, 0.05, 1.0, 0.95),)}
+"""The regions of a replay's layout that must each show a drawing, as (left, top, right, bottom) fractions of the
+window: a striker run's 3D view (left of the camera, above the learning curve) and its angle panel's curves, one
+trial's on its own timeline (no learning curve: the 3D view is as tall as the window), a tracked throw's 3D view
+(alone); an imitation run has no 3D view, so the whole page."""
+VIEW_3D = LAYOUTS["striker"][0]
 TIMEOUT = 480.0
 """Seconds to wait for the viewer to draw the recording (minutes for a Fig. 9 run on 2 busy cores)."""
 STABLE = 2
@@ -154,13 +157,13 @@ def _decode(png: bytes) -> np.ndarray:
     return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"))
 
 
-def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, timeout: float = TIMEOUT,
+def screenshot(rrd: Path, out: Path, rerun: str | None = None, regions=(VIEW_3D,), timeout: float = TIMEOUT,
                settle: float = 8.0) -> bool:
     """Serve ``rrd``, load it in headless Chromium, save a screenshot to ``out`` (PNG, or JPEG by suffix).
 
-    Waits until :func:`has_content` holds in ``region`` (None: anywhere) and :data:`STABLE` + 1 shots ``settle`` s
-    apart are alike (a viewer still loading changes between shots), or ``timeout`` s. Returns whether the content
-    check held.
+    Waits until :func:`has_content` holds in each of ``regions`` (None: anywhere) and :data:`STABLE` + 1 shots
+    ``settle`` s apart are alike (a viewer still loading changes between shots), or ``timeout`` s. Returns whether
+    the content check held.
     """
     rerun = rerun or str(Path(sys.executable).with_name("rerun"))
     web, grpc, debug = _free_port(), _free_port(), _free_port()
@@ -187,7 +190,7 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, region=VIEW_3D, t
                 time.sleep(settle)
                 png = base64.b64decode(tools.call("Page.captureScreenshot", format="png")["data"])
                 image = _decode(png)
-                ok = has_content(image, region or whole)
+                ok = all(has_content(image, region) for region in regions or (whole,))
                 same = previous is not None and np.mean(np.abs(image.astype(int) - previous)) < 1.0
                 alike = alike + 1 if ok and same else 0
                 if alike >= STABLE or time.monotonic() > deadline:
@@ -234,7 +237,7 @@ def main(argv: list[str] | None = None) -> int:
             return 0
         with tempfile.TemporaryDirectory(prefix="rskills-shots-") as tmp:
             rrd = recording(args.run, Path(tmp) / "replay.rrd", args.trial)
-            ok = screenshot(rrd, args.out, region=LAYOUTS[args.layout])
+            ok = screenshot(rrd, args.out, regions=LAYOUTS[args.layout])
     except (FileNotFoundError, LookupError, ValueError, TimeoutError, subprocess.CalledProcessError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

@@ -39,7 +39,8 @@ def test_the_committed_replay_screenshots_are_not_loading_screens():
                "replay-fig9-trial.jpg": "trial"}
     for path in sorted(IMG.glob("replay-*.jpg")):
         image = np.asarray(Image.open(path).convert("RGB"))
-        assert shots.has_content(image, shots.LAYOUTS[layouts[path.name]]), path
+        for region in shots.LAYOUTS[layouts[path.name]]:
+            assert shots.has_content(image, region), (path, region)
 
 
 def test_the_gallery_stays_small():

@@ -44,8 +44,8 @@ TABLE = Table(height=world.TABLE_HEIGHT,
 
 
 def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
-    """The run's last policy (module docstring) and its output bounds (13, 2): its samples, and with a λ schedule
-    (``experiment.lam_decay``) the last epoch's λ.
+    """The run's last policy (module docstring) and its output bounds (13, 2): its samples, and the λ of its last
+    logged epoch (:func:`last_epoch_lam`; a λ schedule, ``experiment.lam_decay``, changes it per epoch).
 
     Raises
     ------
@@ -70,13 +70,28 @@ def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
     if exp.get("prior_mean", "zero") != "zero":  # the prior's inverse kinematics
         kinematics = Kinematics(Simulator(robot=robot).model, robot)
     policy = Policy.from_config(exp, learner, bounds, kinematics, decision_time_of(exp))
+    lam = last_epoch_lam(reader)
+    if lam is not None:  # a λ schedule's last λ; set before the samples, which are then factored once
+        policy.set_lam(lam)
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
                [s.cost for s in samples[:fitted]])
     for s in samples[fitted:]:
         policy.learn(s.state, s.goal, s.cost)
-    if exp.get("lam_decay") is not None:  # the last epoch's λ of the schedule
-        policy.set_lam(lam_at(exp["epochs"], exp["epochs"], learner["lam"], exp["lam_decay"]))
     return policy, bounds
+
+
+def last_epoch_lam(reader: LogReader) -> float | None:
+    """CrKR's λ in the run's last logged epoch (the ``/epoch`` record's ``lam``), or None if no epoch logged it
+    (a log written before ``lam`` was logged; its λ is the config's unless it had a schedule, which such a log's
+    figure recomputes with :func:`rskills.skill.schedule.lam_at`)."""
+    config = reader.config()
+    epochs = reader.read("/epoch") if "/epoch" in reader.topics() else []
+    if epochs and "lam" in epochs[-1].values:
+        return float(epochs[-1].values["lam"])
+    exp = config.get("experiment", {})
+    if exp.get("lam_decay") is not None:
+        return lam_at(exp["epochs"], exp["epochs"], config["learner"]["lam"], exp["lam_decay"])
+    return None
 
 
 def sweep_states(dim: int, n: int = POINTS) -> np.ndarray:

@@ -73,7 +73,8 @@ def test_a_simulated_robot_without_six_joints_fails_at_start_up(compose_config, 
 
 
 def test_the_striker_plans_and_executes_with_the_overridden_velocity_limit(tmp_path):
-    reader = run(tmp_path, "experiment=fig9", "experiment.final_throws=0",
+    # the thesis's zero-mean CrKR, on which the counts below were measured (fig9's prior mean asks for other goals)
+    reader = run(tmp_path, "experiment=fig9", "experiment.final_throws=0", "experiment.prior_mean=zero",
                  "experiment.epochs=1", "experiment.train_throws=6",
                  "experiment.test_throws=4", "logging.progress=false", *FAST)
     trials = reader.read("/trials")

@@ -21,12 +21,38 @@ EXPORTS = [f"export {name}={value}" for name, value in ONE_THREAD.items()]
 """The same, as the shell commands a submitit job runs before Python starts (its ``setup``)."""
 
 
-RAY_SYSTEM_CONFIG = {"worker_niceness": 0}
-"""A local instance's Ray settings (``ray.init``'s ``_system_config``; names from Ray's ``ray_config_def.h``).
+RAY_SYSTEM_CONFIG = {
+    "worker_niceness": 0,
+    "raylet_report_resources_period_milliseconds": 1000,
+    "raylet_check_gc_period_milliseconds": 1000,
+    "memory_monitor_refresh_ms": 1000,
+    "event_stats": False,
+    "enable_metrics_collection": False,
+}
+"""A local instance's Ray settings (``ray.init``'s ``_system_config``; names from Ray's ``ray_config_def.h``, found
+in the installed raylet's and GCS server's binaries; Ray refuses a name it does not know).
 
-``worker_niceness`` 0: Ray starts its workers at niceness 15 (its default, to keep its own processes responsive),
-so that any other process at niceness 0 in the same scheduling group, the sweep's driver and Ray's own servers
-included, takes the core from a job as soon as it wakes; joblib's and submitit's jobs run at 0."""
+- ``worker_niceness`` 0: Ray starts its workers at niceness 15 (its default, to keep its own processes responsive),
+  so that any other process at niceness 0 in the same scheduling group, the sweep's driver and Ray's own servers
+  included, takes the core from a job as soon as it wakes; joblib's and submitit's jobs run at 0.
+- The rest make Ray's own processes wake less while the jobs run, on the jobs' cores (README, "Sweeps"): the
+  raylet reports its resources to the GCS and checks for memory pressure every 1 s (Ray: every 100 ms; one node
+  schedules its tasks itself), its out-of-memory monitor looks every 1 s (250 ms); no event-loop statistics, no
+  metrics (the dashboard that shows them is off)."""
+
+RAY_ENV = {
+    "RAY_LOG_MONITOR_MANY_FILES_THRESHOLD": "0",
+    "LOG_NAME_UPDATE_INTERVAL_S": "5",
+    "RAY_DASHBOARD_AGENT_CHECK_PARENT_INTERVAL_S": "2",
+    "REPORTER_UPDATE_INTERVAL_MS": "60000",
+}
+"""A local instance's Ray processes' environment variables (names from the installed Ray's Python sources).
+
+- The log monitor looks for new log files every 5 s instead of on every 0.1-s pass (it does so on every pass while
+  there are fewer than ``RAY_LOG_MONITOR_MANY_FILES_THRESHOLD`` files, 1000); it still reads the open ones every
+  0.1 s, and the logs stay in their files.
+- The dashboard agent checks that its raylet lives every 2 s (0.4 s) and collects the node's statistics for the
+  (switched-off) dashboard every 60 s (5 s)."""
 
 
 @dataclass
@@ -36,6 +62,7 @@ class RayLocalConf:
     num_cpus: int | None = None  # None: every core; each job takes remote.num_cpus of them
     object_store_memory: int = 78_643_200  # bytes; the jobs pass configs and return small results
     system_config: dict[str, Any] = field(default_factory=lambda: dict(RAY_SYSTEM_CONFIG))  # ray.init's _system_config
+    env: dict[str, str] = field(default_factory=lambda: dict(RAY_ENV))  # Ray's own processes' environment
 
 
 @dataclass

@@ -94,7 +94,8 @@ class RayLauncher(Launcher):
         The cluster to join (``host:port``, ``auto``); None: ``RAY_ADDRESS`` if set, else a local instance.
     local : mapping
         ``ray.init`` options of a local instance only (``num_cpus``: None = all cores; ``object_store_memory``;
-        ``system_config``: Ray's settings, ``ray.init``'s ``_system_config``, e.g. ``worker_niceness``).
+        ``system_config``: Ray's settings, ``ray.init``'s ``_system_config``, e.g. ``worker_niceness``; ``env``:
+        environment variables that Ray's own processes read, set while the instance starts).
     init : mapping
         Further ``ray.init`` options, local or not (``namespace``, ``log_to_driver``, ...).
     remote : mapping
@@ -123,6 +124,7 @@ class RayLauncher(Launcher):
             runtime_env["env_vars"] = {**runtime_env.get("env_vars", {}), **self.env}
             return {**self.init, "address": address, "runtime_env": runtime_env}
         local = dict(self.local)
+        local.pop("env", None)  # not a ray.init option: the environment the instance starts in (start)
         system_config = local.pop("system_config", None)
         if system_config:
             local["_system_config"] = system_config
@@ -146,7 +148,8 @@ class RayLauncher(Launcher):
             return False
         log.info("Ray: %s", f"joining the cluster at {address}" if address else "starting a local instance")
         if address is None:
-            with _environment(self.env):  # the raylet, and so every worker, inherits it
+            ray_env = {str(k): str(v) for k, v in (self.local.get("env") or {}).items()}
+            with _environment({**ray_env, **self.env}):  # the raylet, and so every worker, inherits it
                 ray.init(**self.init_options(address))
         else:
             ray.init(**self.init_options(address))

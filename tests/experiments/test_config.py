@@ -116,8 +116,9 @@ def test_the_ray_launcher_gives_a_cluster_its_environment_as_the_jobs_runtime_en
 
 
 def test_the_ray_launcher_gives_only_a_local_instance_its_ray_settings():
-    """``local.system_config`` (worker niceness 0) is ``ray.init``'s ``_system_config`` for a local instance only:
-    Ray refuses ``_system_config`` when joining a cluster."""
+    """``local.system_config`` (worker niceness 0, Ray's quieter timers) is ``ray.init``'s ``_system_config`` for a
+    local instance only: Ray refuses ``_system_config`` when joining a cluster. ``local.env`` is not a ``ray.init``
+    option (``test_ray_launcher.py`` shows it reaching Ray's processes)."""
     from hydra.utils import instantiate
     from omegaconf import OmegaConf
 
@@ -125,8 +126,16 @@ def test_the_ray_launcher_gives_only_a_local_instance_its_ray_settings():
 
     launcher = instantiate(OmegaConf.structured(RayConf))
     local = launcher.init_options(None)
-    assert local["_system_config"] == {"worker_niceness": 0} and "system_config" not in local
-    assert "_system_config" not in launcher.init_options("10.0.0.1:6379")
+    assert local["_system_config"] == {"worker_niceness": 0, "raylet_report_resources_period_milliseconds": 1000,
+                                       "raylet_check_gc_period_milliseconds": 1000, "memory_monitor_refresh_ms": 1000,
+                                       "event_stats": False, "enable_metrics_collection": False}
+    assert "system_config" not in local and "env" not in local
+    assert launcher.local["env"] == {"RAY_LOG_MONITOR_MANY_FILES_THRESHOLD": "0", "LOG_NAME_UPDATE_INTERVAL_S": "5",
+                                     "RAY_DASHBOARD_AGENT_CHECK_PARENT_INTERVAL_S": "2",
+                                     "REPORTER_UPDATE_INTERVAL_MS": "60000"}
+    joining = launcher.init_options("10.0.0.1:6379")
+    assert "_system_config" not in joining and "env" not in joining
+    assert not set(launcher.local["env"]) & set(joining["runtime_env"]["env_vars"])  # a cluster's nodes set theirs
     config = OmegaConf.structured(RayConf)
     config.local.system_config = {}
     off = instantiate(config).init_options(None)

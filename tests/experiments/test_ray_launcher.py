@@ -76,3 +76,45 @@ def test_a_local_instances_jobs_inherit_the_launchers_environment_and_niceness()
     threads, niceness, driver = json.loads(result.stdout.strip().splitlines()[-1])
     assert threads == "1" and driver == "4"  # and the driver's own environment is given back
     assert niceness == os.nice(0)  # the driver's (this test's) niceness, 0 unless the test itself runs niced
+
+
+SETTINGS = """
+import json, os
+from hydra.utils import instantiate
+from omegaconf import OmegaConf
+from sweeps import _descendants
+from hydra_plugins.rskills_launchers.config import RayConf
+launcher = instantiate(OmegaConf.structured(RayConf), local={"num_cpus": 1})  # hydra/launcher=ray's defaults
+assert launcher.start()
+import ray
+try:
+    environments = {}
+    for pid in _descendants(os.getpid()):
+        try:
+            command = open(f"/proc/{pid}/cmdline").read()
+            pairs = open(f"/proc/{pid}/environ").read().split("\\0")
+        except OSError:
+            continue
+        for name in ("log_monitor.py", "dashboard/agent.py"):
+            if name in command:
+                environments[name] = dict(pair.split("=", 1) for pair in pairs if "=" in pair)
+    print(json.dumps({"system_config": ray._private.state.state.get_system_config(), "environments": environments}))
+finally:
+    ray.shutdown()
+"""
+
+
+def test_a_local_instance_runs_with_the_launchers_ray_settings():
+    """Every ``local.system_config`` setting is in the running instance's config (the GCS's; Ray stops at start-up
+    on a name it does not know), and ``local.env`` is in the environment of the processes that read it."""
+    from hydra_plugins.rskills_launchers.config import RAY_ENV, RAY_SYSTEM_CONFIG
+
+    result = subprocess.run([sys.executable, "-c", SETTINGS], cwd=ROOT, capture_output=True, text=True,
+                            timeout=300, env={**os.environ, "PYTHONPATH": str(ROOT / "tests" / "experiments")},
+                            check=False)
+    assert result.returncode == 0, result.stderr[-3000:]
+    found = json.loads(result.stdout.strip().splitlines()[-1])
+    assert {name: found["system_config"].get(name) for name in RAY_SYSTEM_CONFIG} == RAY_SYSTEM_CONFIG
+    assert sorted(found["environments"]) == ["dashboard/agent.py", "log_monitor.py"]
+    for environment in found["environments"].values():
+        assert {name: environment.get(name) for name in RAY_ENV} == RAY_ENV

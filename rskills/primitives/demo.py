@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.interpolate import CubicSpline
-from scipy.signal import savgol_filter
 
 from rskills.primitives.trajectory import Trajectory, as_samples
 
@@ -96,6 +95,9 @@ def differentiate(t: np.ndarray, q: np.ndarray, window: int | None = 201, order:
         raise ValueError(
             f"the demonstration has {positions.shape[0]} samples, fewer than the smoothing window {window}"
         )
+
+    # Imported here: scipy.signal adds ~0.08 s of import to every job that never smooths (a sweep job).
+    from scipy.signal import savgol_filter
 
     def smooth(deriv: int) -> np.ndarray:
         return savgol_filter(positions, window, order, deriv=deriv, delta=dt, axis=0, mode="interp")

@@ -15,7 +15,6 @@ from typing import Self
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.signal import lfilter
 
 from rskills.primitives.basis import GaussianBasis
 from rskills.primitives.canonical import phase
@@ -158,6 +157,9 @@ def euler_transformation(
         y[1] = y[0] + a * v[0]
         v[1] = v[0] - a * ab * y[0] - a * alpha_y * v[0] + c[0]
     if n > 2:
+        # Imported here: scipy.signal adds ~0.08 s of import to every job without a DMP (a sweep job).
+        from scipy.signal import lfilter
+
         trace, det = 2.0 - a * alpha_y, 1.0 - a * alpha_y + a * a * ab
         # Direct-form-II-transposed state that continues the recursion of y from samples 0 and 1.
         state = np.stack([trace * y[1] - det * y[0], -det * y[1]])

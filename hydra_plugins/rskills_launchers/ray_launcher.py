@@ -22,6 +22,10 @@ What makes a local sweep start sooner (``make bench-sweep`` measured each):
 - each job's config is composed on its worker, as joblib's workers do, instead of one after the other in the
   driver before the job can be submitted.
 
+And what makes a local instance's own processes wake less on the jobs' cores: its workers at niceness 0 and
+quieter timers (``local.system_config``, ``ray.init``'s ``_system_config``), and the log monitor's and dashboard
+agent's intervals (``local.env``, set while the instance starts); :mod:`.config` says what each one does.
+
 A job whose worker dies is retried by Ray up to ``remote.max_retries`` times (it resumes from its last epoch's
 checkpoint); after that it is a failed job, reported after the others have run (:func:`._jobs.died`).
 """

@@ -147,7 +147,8 @@ def vs_joblib(launchers: list[dict[str, Any]], m: dict[str, Any]) -> float | Non
 
 
 def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: int,
-           ray_startup: list[dict[str, Any]] | None = None, ray_settings: dict[str, Any] | None = None) -> str:
+           ray_startup: list[dict[str, Any]] | None = None, ray_settings: dict[str, Any] | None = None,
+           ray_env: dict[str, str] | None = None) -> str:
     first = launchers[0]
     lines = ["# Sweep launchers: overhead on 2 cores", "",
              f"The same {first['jobs']}-job Fig. 9 sweep ({' '.join(SWEEP)}) on {first['workers']} workers, with "
@@ -155,7 +156,8 @@ def report(launchers: list[dict[str, Any]], trial: dict[str, Any] | None, jobs: 
              ". Overhead = wall − Σ job time / workers (module `rskills.bench.sweep_bench`). Wall times on a "
              "shared machine: noisy.", ""]
     if ray_settings is not None:
-        lines += [f"Ray's local instance: `_system_config` {json.dumps(ray_settings)}.", ""]
+        lines += [f"Ray's local instance: `_system_config` {json.dumps(ray_settings)}"
+                  + (f"; its processes' environment {json.dumps(ray_env)}" if ray_env else "") + ".", ""]
     lines += ["| round | size | launcher | wall [s] | Σ job time [s] | overhead [s] | overhead per job [s] | wall vs "
               "joblib (same round) | load average (1 min) before, after |",
               "|---:|---|---|---:|---:|---:|---:|---:|---|"]
@@ -248,9 +250,10 @@ def main(argv: list[str] | None = None) -> int:
     args.out.mkdir(parents=True, exist_ok=True)
     (args.out / "sweep.json").write_text(json.dumps(
         {"launchers": launchers, "ray_startup": ray_startup, "trial": trial,
-         "ray_system_config": RayLocalConf().system_config,
+         "ray_system_config": RayLocalConf().system_config, "ray_env": RayLocalConf().env,
          "machine": {"platform": platform.platform(), "python": sys.version.split()[0]}}, indent=2))
-    (args.out / "sweep.md").write_text(report(launchers, trial, jobs, ray_startup, RayLocalConf().system_config))
+    (args.out / "sweep.md").write_text(report(launchers, trial, jobs, ray_startup, RayLocalConf().system_config,
+                                              RayLocalConf().env))
     print(f"wrote {args.out / 'sweep.md'}")
     return 0
 

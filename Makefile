@@ -21,8 +21,10 @@ FIGDIR  := results/figures
 FIGURES := fig2 fig3 fig4 fig5 fig6 fig7 fig8 fig9 fig11
 # Studies the thesis describes without a figure; drawn the same way.
 STUDIES := sparsification lambda_sweep tracking
+# Beyond the thesis: Fig. 9's loop with one change chosen on the validation set (README, "The protocol").
+BEYOND := beyond
 # Figures drawn from every job of a sweep (results/runs/<name>/sweep/*) rather than from one run.
-SWEEPS := fig9 lambda_sweep
+SWEEPS := fig9 lambda_sweep $(BEYOND)
 
 LAUNCHER ?= joblib
 LAMBDAS  ?= 0.01,0.1,1.0,2.0
@@ -33,7 +35,7 @@ TRIAL ?=
 # Where the live viewer (RERUN=live, make replay) listens: this machine only unless you say otherwise.
 RERUN_ADDR ?= 127.0.0.1:9876
 
-.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) fig1 policy sweep validate play replay replay-shots \
+.PHONY: test test-fast test-ray figures $(FIGURES) $(STUDIES) $(BEYOND) fig1 policy sweep validate play replay replay-shots \
 	chromium-check thumbnails \
 	bench bench-sweep clean-results venv lint
 
@@ -84,9 +86,9 @@ $(RUN_STAMPS): $(RUNS)/%/default/done: | $(DEV)
 $(FIGURE_PNGS): $(FIGDIR)/%.png: $(RUNS)/%/default/done rskills/figures/%.py | $(DEV)
 	$(PY) -m rskills.figures $*
 
-$(FIGURES) $(STUDIES): %: $(FIGDIR)/%.png
+$(FIGURES) $(STUDIES) $(BEYOND): %: $(FIGDIR)/%.png
 
-figures: $(FIGURES) $(STUDIES) fig1 policy
+figures: $(FIGURES) $(STUDIES) $(BEYOND) fig1 policy
 	@echo "figures in $(FIGDIR)/"
 
 # Sweeps (4 lambdas x 5 seeds), one process per core with the joblib launcher (LAUNCHER=ray, submitit_local,
@@ -99,9 +101,13 @@ SWEEP_STAMPS := $(SWEEPS:%=$(RUNS)/%/sweep/done)
 # Fig. 9 sweeps both state sources: the launch state (the thesis) and the EKF's estimate at the decision time.
 SOURCES ?= launch,ekf
 SWEEP_ARGS_fig9 := experiment.state_source=$(SOURCES)
+# Beyond the thesis: λ = 1 alone (the λ chosen on validation), both state sources.
+SWEEP_ARGS_beyond := experiment.state_source=$(SOURCES)
+SWEEP_LAMBDAS_beyond := 1.0
 
 $(SWEEP_STAMPS): $(RUNS)/%/sweep/done: | $(DEV) $(if $(filter ray,$(LAUNCHER)),$(RAY))
-	$(PY) -m experiments.run -m experiment=$* learner.lam=$(LAMBDAS) seed=$(SEEDS) $(SWEEP_ARGS_$*) \
+	$(PY) -m experiments.run -m experiment=$* learner.lam=$(or $(SWEEP_LAMBDAS_$*),$(LAMBDAS)) seed=$(SEEDS) \
+		$(SWEEP_ARGS_$*) \
 		hydra/launcher=$(LAUNCHER) logging.progress=false; status=$$?; \
 		$(PY) -m rskills.figures.sweep_summary $(RUNS)/$*/sweep; exit $$status
 	touch $@

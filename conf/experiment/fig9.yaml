@@ -15,10 +15,6 @@ experiment:
   # The final policy plays the 200-throw final set once (/final); a validation run (experiment.evaluation=validation
   # experiment.test_throws=100, `make validate`) plays the validation set every epoch instead, and no final set.
   final_throws: 200
-  # CrKR learns the residual from the scripted striker's goal for the ball model's predicted arrival (issue 13, chosen
-  # on validation: README, "The protocol"; a departure from the thesis): experiment.prior_mean=zero runs the thesis's
-  # zero-mean CrKR.
-  prior_mean: arrival
   # Executed trials logged in the sweep: every 10th trial and the last epoch's test set, their trajectories thinned
   # to every 5th sample (the executed joints at 120 Hz during the swing, the planned swing at 200 Hz).
   record_trials: 10

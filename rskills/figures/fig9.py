@@ -30,7 +30,11 @@ def state_source(config: dict) -> str:
     return config["experiment"].get("state_source", "launch")
 
 
-def draw(readers: list[LogReader]) -> Figure:
+TITLE = "Fig. 9 — learning to return thrown balls: CrKR + QPMP in the simulator"
+
+
+def draw(readers: list[LogReader], title: str = TITLE, goal: float | None = None) -> Figure:
+    """The figure (module docstring) of ``readers``' runs, under ``title``; ``goal`` draws a success rate to reach."""
     finished, excluded = left_out(readers)
     runs: dict[tuple[str, float], list] = defaultdict(list)
     finals: dict[tuple[str, float], list] = defaultdict(list)
@@ -44,16 +48,18 @@ def draw(readers: list[LogReader]) -> Figure:
     for row, source in zip(axes, sources, strict=True):
         for lam in sorted(lam for s, lam in runs if s == source):
             draw_lambda(row, runs[source, lam], finals[source, lam], lam)
-        for ax, (_, title) in zip(row, PANELS, strict=True):
-            ax.set_title(f"{title}\n{SOURCE_NAMES[source]}", fontsize=10)
+        for ax, (_, panel) in zip(row, PANELS, strict=True):
+            ax.set_title(f"{panel}\n{SOURCE_NAMES[source]}", fontsize=10)
             ax.set_xlabel("epoch (50 exploration throws each; 0: demonstrations only)")
             ax.grid(alpha=0.3)
             ax.set_ylim(0.0, 1.0)
         row[0].axhline(0.78, color="k", ls="--", lw=0.8, label="thesis: 78 %")
+        if goal is not None:
+            row[0].axhline(goal, color="tab:red", ls=":", lw=1.0, label=f"goal: {goal:.0%}")
         row[0].set_ylabel("fraction of the 50 test throws")
         row[0].legend(frameon=False, fontsize=8, loc="lower right")
-    fig.suptitle("Fig. 9 — learning to return thrown balls: CrKR + QPMP in the simulator (mean ± std over seeds"
-                 f" of the {len(finished)} finished runs; F: the final policy on the 200-throw final set)")
+    fig.suptitle(f"{title} (mean ± std over seeds of the {len(finished)} finished runs; F: the final policy on the"
+                 " 200-throw final set)")
     fig.tight_layout()
     if excluded:
         fig.subplots_adjust(bottom=1.2 / height)  # room for the note's lines below the x labels

@@ -19,6 +19,14 @@ def test_every_experiment_config_composes(compose_config, experiment):
     assert cfg.experiment.name == experiment
 
 
+def test_beyond_is_fig9_with_the_prior_mean_alone(compose_config):
+    """Fig. 9 stays the thesis's zero-mean loop; `experiment=beyond` changes only CrKR's prior mean (and its name)."""
+    fig9, beyond = compose_config("experiment=fig9").experiment, compose_config("experiment=beyond").experiment
+    assert fig9.prior_mean == "zero" and beyond.prior_mean == "arrival"
+    differ = {key for key in fig9 if fig9[key] != beyond[key]}
+    assert differ == {"name", "description", "prior_mean"}
+
+
 @pytest.mark.parametrize("launcher", ["basic", "joblib", "submitit_local", "submitit_slurm", "ray"])
 def test_launchers_compose_without_a_cluster(compose_config, launcher):
     cfg = compose_config("experiment=fig4", f"hydra/launcher={launcher}", hydra=True)

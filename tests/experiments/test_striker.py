@@ -102,6 +102,18 @@ def test_fig9_is_drawn_per_state_source_and_lambda_with_the_final_set(tmp_path):
     assert [t.get_text() for t in figure.axes[0].get_xticklabels()][-1] == "F"  # the final set beside the last epoch
 
 
+def test_beyond_runs_with_the_prior_and_is_drawn_with_its_goal(tmp_path):
+    from rskills.figures.beyond import GOAL
+    from rskills.figures.registry import FIGURES
+
+    reader = run(tmp_path, "experiment=beyond", "experiment.epochs=1", "experiment.train_throws=3",
+                 "experiment.test_throws=3", "experiment.final_throws=2", "experiment.demonstrations=2")
+    assert reader.config()["experiment"]["prior_mean"] == "arrival"
+    figure = FIGURES["beyond"].draw([reader])
+    assert figure.get_suptitle().startswith("Beyond the thesis — CrKR with a prior mean")
+    assert any(np.allclose(line.get_ydata(), GOAL) for line in figure.axes[0].lines)  # the goal beside the thesis
+
+
 def test_a_validation_run_plays_the_validation_set_and_never_the_final_set(tmp_path):
     from rskills.sim.thrower import throw_set
 

@@ -24,6 +24,7 @@ import daqp
 import numpy as np
 import piqp
 from scipy.linalg import cho_factor, solve_triangular
+from scipy.linalg.lapack import dtrtrs
 
 
 class InfeasibleQP(Exception):
@@ -190,9 +191,15 @@ class LimitedQP:
         return np.maximum(np.linalg.norm(self.white_rows, axis=1), np.finfo(float).tiny)
 
     @cached_property
+    def daqp_rows(self) -> np.ndarray:
+        """``[E R⁻¹; G R⁻¹]`` with unit-norm rows, C-contiguous, shape (m + r, n): what DAQP gets, equality rows
+        first, so that a working set's rows are one gather of its slots (the multipliers' layout)."""
+        return np.concatenate([self.white_equality[0], self.white_rows / self.row_norms[:, None]])
+
+    @property
     def unit_rows(self) -> np.ndarray:
-        """``G R⁻¹`` with unit-norm rows, C-contiguous, shape (r, n): what DAQP gets."""
-        return np.ascontiguousarray(self.white_rows / self.row_norms[:, None])
+        """``G R⁻¹`` with unit-norm rows, shape (r, n) (a view of ``daqp_rows``)."""
+        return self.daqp_rows[self.equality.shape[0]:]
 
     @cached_property
     def white_equality(self) -> tuple[np.ndarray, np.ndarray]:
@@ -230,11 +237,10 @@ class _WorkingSet:
 
 
 def _working_set(qp: LimitedQP, rows: np.ndarray, e: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> _WorkingSet:
-    white_equality, equality_norms = qp.white_equality
+    _, equality_norms = qp.white_equality
     norms = qp.row_norms[rows]
-    A = np.empty((equality_norms.size + rows.size, qp.unit_rows.shape[1]))
-    A[: equality_norms.size] = white_equality
-    np.take(qp.unit_rows, rows, axis=0, out=A[equality_norms.size:])
+    # One gather (``take`` into a slice of a larger array costs twice as much: it buffers the copy).
+    A = qp.daqp_rows.take(np.concatenate([np.arange(e.size), e.size + rows]), axis=0)
     target = e / equality_norms
     sense = np.zeros(A.shape[0], dtype=np.int32)
     sense[: e.size] = 5  # DAQP: equality constraint
@@ -267,6 +273,18 @@ def _solve_working_set(qp: LimitedQP, c_white: np.ndarray, c: np.ndarray, e: np.
             return u, lam, Method.LAZY
     w = solve_piqp(qp.hessian, c, qp.equality, e, qp.rows[rows], lo[rows], hi[rows])
     return qp.factor @ w, np.zeros(ws.A.shape[0]), Method.LAZY_PIQP
+
+
+def _solve_upper(R: np.ndarray, B: np.ndarray, transposed: bool = False) -> np.ndarray:
+    """``R⁻¹ B`` (or ``R⁻ᵀ B``) for the upper triangular ``R`` (n, n) and ``B`` (n, K), by LAPACK's trtrs.
+
+    SciPy's ``solve_triangular`` does the same after input checks that cost more than the solve at these sizes;
+    ``R.T`` is the lower triangle in Fortran order, which LAPACK reads without a copy.
+    """
+    x, info = dtrtrs(R.T, B, lower=1, trans=int(not transposed))
+    if info != 0:  # a zero on R's diagonal: never for a Cholesky factor
+        raise np.linalg.LinAlgError(f"triangular solve failed (LAPACK info {info})")
+    return x
 
 
 def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: np.ndarray, X0: np.ndarray,
@@ -303,15 +321,13 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         Per problem, its QPResult (``x`` the weights w), or the InfeasibleQP of a working set that admits no
         solution (then neither does the full problem).
     """
-    C_white = solve_triangular(qp.factor, C, trans="T", lower=False)
+    C_white = _solve_upper(qp.factor, C, transposed=True)
     U = qp.factor @ X0
     K, m = U.shape[1], qp.equality.shape[0]
     # Per problem, its rows' bounds widened by tol, in (K, r) layouts. A row that joins the working set (and every
     # fixed row) gets ±inf, so that "violated" is two comparisons and a row never joins twice.
-    above = np.array(HI.T + tol, order="C")
-    below = np.array(LO.T - tol, order="C")
-    above[:, ~qp.candidate] = np.inf
-    below[:, ~qp.candidate] = -np.inf
+    widen = np.where(qp.candidate, tol, np.inf)
+    above, below = np.add(HI.T, widen, order="C"), np.subtract(LO.T, widen, order="C")
     in_set = np.zeros(above.shape, dtype=bool)
     values = np.array(values0.T, dtype=float, order="C")
     multipliers = np.zeros((K, m + qp.rows.shape[0]))  # equality rows first, then G's rows
@@ -320,11 +336,13 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
     rounds, pending = 0, list(range(K))
     while pending:
         unfinished = []
+        # Every DOF's rows at once (a done DOF's row is not read): cheaper than gathering the open DOFs first.
+        if rounds < max_rounds:
+            violated = (values > above) | (values < below)
+        else:
+            violated = np.isfinite(above) | np.isfinite(below)
         for k in pending:
-            if rounds < max_rounds:
-                new = np.flatnonzero((values[k] > above[k]) | (values[k] < below[k]))
-            else:
-                new = np.flatnonzero(np.isfinite(above[k]) | np.isfinite(below[k]))
+            new = np.flatnonzero(violated[k])
             if new.size == 0:
                 outcome[k] = rounds  # solved: its result is assembled below
                 continue
@@ -349,7 +367,7 @@ def solve_lazy(qp: LimitedQP, C: np.ndarray, B: np.ndarray, LO: np.ndarray, HI: 
         if pending:
             values[pending] = qp.white_values(U[:, pending])
         rounds += 1
-    X = solve_triangular(qp.factor, U, lower=False)
+    X = _solve_upper(qp.factor, U)
     return [result if isinstance(result, InfeasibleQP)
             else QPResult(X[:, k], np.flatnonzero(in_set[k]), result, methods[k], values[k])
             for k, result in enumerate(outcome)]

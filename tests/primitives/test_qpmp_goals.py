@@ -247,3 +247,39 @@ def test_a_neighbourhood_adds_rows_beside_the_violated_ones_and_gives_the_same_a
     np.testing.assert_allclose(wide.trajectory.q, plain.trajectory.q, atol=1e-8)
     assert wide.rows[0].size > plain.rows[0].size
     assert np.all(np.diff(wide.rows[0]) > 0)  # sorted, each row once
+
+
+def test_the_lazy_scheme_equals_piqp_on_every_dof_when_the_dofs_finish_in_different_rounds():
+    from rskills.bench.qpmp_bench import HARD_LIMITS as BENCH_LIMITS
+    from rskills.bench.qpmp_bench import hard_goals, six_dof_demo
+
+    demo, limits = six_dof_demo(), Limits.symmetric(**BENCH_LIMITS)
+    goal = hard_goals(1)[0]  # its six DOFs take 1, 2, 2, 2, 2 and 3 rounds
+    lazy = QPMP(demo).generate(*goal, limits=limits)
+    full = QPMP(demo, lazy=False).generate(*goal, limits=limits)
+    assert len(set(lazy.rounds)) > 1  # each round checks every DOF's rows at once; the done DOFs are skipped
+    np.testing.assert_allclose(lazy.trajectory.q, full.trajectory.q, atol=1e-6)
+
+
+def test_the_triangular_solves_equal_scipy_s(qpmp):
+    from scipy.linalg import solve_triangular
+
+    R = qpmp.plan(HARD_GOAL[4]).limited_qp.factor
+    B = np.random.default_rng(5).normal(size=(R.shape[0], 3))
+    np.testing.assert_allclose(lazy_qp._solve_upper(R, B), solve_triangular(R, B), rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(lazy_qp._solve_upper(R, B, transposed=True), solve_triangular(R, B, trans="T"),
+                               rtol=1e-12, atol=1e-12)
+
+
+def test_a_working_set_hands_daqp_the_unit_equality_rows_then_its_unit_limit_rows(qpmp):
+    qp = qpmp.plan(HARD_GOAL[4]).limited_qp
+    rows = np.flatnonzero(qp.candidate)[::37]
+    e = np.array([0.4, -1.0])
+    lo, hi = -np.arange(1.0, qp.rows.shape[0] + 1), np.arange(1.0, qp.rows.shape[0] + 1)
+    ws = lazy_qp._working_set(qp, rows, e, lo, hi)
+    white = np.vstack([qp.whiten_rows(qp.equality), qp.white_rows[rows]])
+    norms = np.linalg.norm(white, axis=1)
+    np.testing.assert_allclose(ws.A, white / norms[:, None], rtol=1e-12, atol=1e-15)
+    np.testing.assert_allclose(ws.low, np.concatenate([e, lo[rows]]) / norms, rtol=1e-12)
+    np.testing.assert_allclose(ws.high, np.concatenate([e, hi[rows]]) / norms, rtol=1e-12)
+    assert ws.sense.tolist() == [5, 5] + [0] * rows.size

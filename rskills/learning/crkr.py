@@ -40,19 +40,22 @@ _DENSE_SOLVE_COLUMNS = 4
 
 
 def _rank_one_update(U: np.ndarray, x: np.ndarray) -> None:
-    """In place, ``U ← U'`` with ``U'ᵀ U' = Uᵀ U + x xᵀ`` for upper triangular U (m, m); O(m²).
+    """In place, ``U[g] ← U'[g]`` with ``U'[g]ᵀ U'[g] = U[g]ᵀ U[g] + x[g] x[g]ᵀ`` for upper triangular U (F, m, m),
+    x (F, m): F independent updates at once, each O(m²).
 
     The standard rank-one Cholesky update (Golub & Van Loan, *Matrix Computations*, §6.5.4): one Givens-like
-    rotation per row zeroes ``x`` against the diagonal. ``x`` is overwritten. U's diagonal must be > 0.
+    rotation per row zeroes ``x`` against the diagonal. The F factors share the loop over rows (the Python of one
+    update), each element's arithmetic is that of a single update. ``x`` is overwritten. The diagonals must be > 0.
     """
-    m = x.size
+    m = x.shape[1]
+    hypot = math.hypot
     for k in range(m):
-        ukk, xk = U[k, k], x[k]
-        r = math.hypot(ukk, xk)
-        c, s = r / ukk, xk / ukk
-        U[k, k] = r
+        ukk, xk = U[:, k, k], x[:, k]
+        r = np.array([hypot(a, b) for a, b in zip(ukk.tolist(), xk.tolist())])
+        c, s = (r / ukk)[:, None], (xk / ukk)[:, None]
+        U[:, k, k] = r
         if k + 1 < m:
-            row, rest = U[k, k + 1:], x[k + 1:]
+            row, rest = U[:, k, k + 1:], x[:, k + 1:]
             row += s * rest
             row /= c
             rest *= c
@@ -119,25 +122,37 @@ class _PackedCholesky:
         self.n += 1
         self._dense = None
 
-    def delete(self, i: int) -> None:
-        """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²).
+    @staticmethod
+    def delete_row(factors: Sequence[_PackedCholesky], i: int) -> None:
+        """Remove row and column i of ``A = L Lᵀ`` from each of ``factors`` (all of one size n) in O(n²) each.
 
         With ``L = [[L11, 0, 0], [l21ᵀ, l22, 0], [L31, l32, L33]]`` (row/column i in the middle), the matrix
         without row and column i is factored by ``[[L11, 0], [L31, L33']]`` where
-        ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block. The last row is
-        simply dropped.
+        ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block, done for every factor in one
+        :func:`_rank_one_update`. The last row is simply dropped.
         """
-        if i == self.n - 1:
-            self.n -= 1
-            if self._dense is not None:
-                self._dense = self._dense[:-1, :-1]
+        n = factors[0].n
+        if any(factor.n != n for factor in factors):
+            raise ValueError(f"the factors differ in size: {[factor.n for factor in factors]}")
+        if i == n - 1:
+            for factor in factors:
+                factor.n -= 1
+                if factor._dense is not None:
+                    factor._dense = factor._dense[:-1, :-1]
             return
-        L = self.dense()
-        trailing = L[i + 1:, i + 1:].T.copy()  # upper factor of the trailing block
-        _rank_one_update(trailing, L[i + 1:, i].copy())
-        kept = np.delete(np.delete(L, i, axis=0), i, axis=1)
-        kept[i:, i:] = trailing.T
-        self.set_dense(kept)
+        dense = [factor.dense() for factor in factors]
+        trailing = np.stack([L[i + 1:, i + 1:].T for L in dense])  # upper factors of the trailing blocks
+        _rank_one_update(trailing, np.stack([L[i + 1:, i] for L in dense]))
+        lower = np.tri(n - 1, dtype=bool)
+        packed = (n - 1) * n // 2
+        for factor, L, upper in zip(factors, dense, trailing, strict=True):
+            kept = np.zeros((n - 1, n - 1))  # L without row and column i, its trailing block replaced: lower triangular
+            kept[:i, :i] = L[:i, :i]
+            kept[i:, :i] = L[i + 1:, :i]
+            kept[i:, i:] = upper.T
+            factor.n = n - 1
+            factor._buffer[:packed] = kept[lower]
+            factor._dense = kept
 
 
 class CrKR:
@@ -402,8 +417,8 @@ class CrKR:
             data = getattr(self, name)
             data[i: n - 1] = data[i + 1: n]
         self._n = n - 1
+        _PackedCholesky.delete_row(self._factors, i)
         for g, factor in enumerate(self._factors):
-            factor.delete(i)
             if i < n - 1:  # rows of L⁻¹Γ above i are unchanged, and all of them when the last sample goes
                 columns = self._columns(g)
                 self._B[: n - 1, columns] = factor.solve(self._Gamma[: n - 1, columns])

@@ -4,6 +4,7 @@ and the camera→robot transform fitted from three markers on the robot's base."
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -107,9 +108,18 @@ class MotionCapture:
         if markers.ndim != 2 or markers.shape[1] != 3 or markers.shape[0] < 3:
             raise ValueError(f"markers must be (M, 3) with M >= 3, got {markers.shape}")
 
+    @cached_property
+    def _robot_to_camera(self) -> RigidTransform:
+        """Robot → camera frame (fixed by the fields: composed once, not per recording)."""
+        return self.world_to_camera.compose(self.robot_to_world)
+
+    @cached_property
+    def _camera_to_robot(self) -> RigidTransform:
+        return self._robot_to_camera.inverse()
+
     def camera_to_robot_true(self) -> RigidTransform:
         """The exact camera → robot transform."""
-        return self.world_to_camera.compose(self.robot_to_world).inverse()
+        return self._camera_to_robot
 
     def observe(self, times: np.ndarray, positions: np.ndarray, rng: np.random.Generator) -> MocapRecording:
         """Measure a ball trajectory.
@@ -152,7 +162,7 @@ class MotionCapture:
         is_outlier &= ~is_dropout
 
         markers = np.asarray(self.markers, dtype=float)
-        markers_camera = self.world_to_camera.compose(self.robot_to_world).apply(markers)
+        markers_camera = self._robot_to_camera.apply(markers)
         frames = max(k_frames, 1)
         seen = markers_camera + rng.normal(0.0, self.marker_noise_std, (frames, *markers.shape))
         marker_mean = seen.mean(axis=0)

@@ -218,7 +218,7 @@ class ArmController:
     # ------------------------------------------------------------------------------------- execution
 
     def run(self, ends: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray, tau_ff: np.ndarray,
-            watch=None) -> tuple[BlockLog, bool]:
+            watch=None, record: bool = True) -> tuple[BlockLog | None, bool]:
         """Run control blocks ending at global steps ``ends`` (K,) with per-block references (K, dofs).
 
         Parameters
@@ -230,17 +230,22 @@ class ArmController:
         watch : callable, optional
             ``watch(data, step) -> bool`` called after a block when MuJoCo reports contacts (and after the first
             block without them again); True stops the run.
+        record : bool
+            Whether to sample the state at the blocks' ends (the log); False runs the same physics and returns no
+            log (a trial nobody records needs none of its waiting and braking).
 
         Returns
         -------
-        log : BlockLog
-            The blocks actually run.
+        log : BlockLog or None
+            The blocks actually run (None if not ``record``).
         stopped : bool
             Whether ``watch`` stopped the run early.
         """
         sim, m, d = self.sim, self.sim.model, self.sim.data
         k_total = len(ends)
         if k_total == 0:
+            if not record:
+                return None, False
             empty = np.empty((0, self.dofs))
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
                             np.empty((0, 3)), empty), False
@@ -253,20 +258,28 @@ class ArmController:
             raise ValueError("block ends must be after the simulator's current step and increasing")
         # views bound once (slices where the addresses are contiguous): the loop is the hot path, and one
         # mj_getState per block (qpos and qvel together) is cheaper than copying four slices
-        paddle_p = d.site_xpos[self._paddle_site]
         bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
+        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
+        advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
+        contacts = watch is not None
+        # a held reference (every block's the same, e.g. :meth:`hold_reference`) is written once
+        held = bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
+        if held:
+            bias_col[:] = bias[0]
+            ctrl[:] = q_ref[0]
+        if not record:
+            return None, self._run_unrecorded(steps, ends, bias, q_ref, held, advance, watch if contacts else None)
+        paddle_p = d.site_xpos[self._paddle_site]
         states = np.empty((k_total + 1, m.nq + m.nv))
         pp = np.empty((k_total, 3))
         spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
         get(m, d, states[0], spec)
         stopped = had_contacts = False
-        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
-        advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
-        contacts = watch is not None
         k = 0
         for k in range(k_total):
-            bias_col[:] = bias[k]
-            ctrl[:] = q_ref[k]
+            if not held:
+                bias_col[:] = bias[k]
+                ctrl[:] = q_ref[k]
             advance(steps[k])
             get(m, d, states[k + 1], spec)
             pp[k] = paddle_p
@@ -282,6 +295,24 @@ class ArmController:
         bvel = qvel[1:, self._ball_v:self._ball_v + 3]
         torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau_ff[:n]
         return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp.copy(), bvel.copy(), pp[:n], torque), stopped
+
+    def _run_unrecorded(self, steps: list[int], ends: np.ndarray, bias: np.ndarray, q_ref: np.ndarray, held: bool,
+                        advance, watch) -> bool:
+        """:meth:`run`'s loop without the log (the references of a ``held`` run are already written); returns
+        whether ``watch`` stopped it."""
+        m, d = self.sim.model, self.sim.data
+        bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
+        had_contacts = False
+        for k, n in enumerate(steps):
+            if not held:
+                bias_col[:] = bias[k]
+                ctrl[:] = q_ref[k]
+            advance(n)
+            if watch is not None and (d.ncon or had_contacts):  # also once after contacts end
+                had_contacts = bool(d.ncon)
+                if watch(d, int(ends[k])):
+                    return True
+        return False
 
     def hold_reference(self, q: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """References holding ``q`` at rest for ``count`` blocks: q (count, dofs), zero velocity, gravity torques."""

@@ -103,10 +103,12 @@ class TrialRunner:
         robot = sim.robot
         sim.reset(position, velocity, q=np.clip(swing.q[0], robot.lower, robot.upper), qd=swing.qd[0])
         ref.start(s_hit)
-        logs: list[BlockLog] = []
+        logs: list[BlockLog | None] = []
+        keep = recorder is not None  # only a recorded trial needs the log of its waiting and braking
         # 2. wait
         ends = block_ends(0, s_start, idle_substeps)
-        log, _ = ctl.run(ends, *ctl.hold_reference(swing.q[0], len(ends)), ref.watch)  # never stops: before t_hit
+        log, _ = ctl.run(ends, *ctl.hold_reference(swing.q[0], len(ends)), ref.watch,  # never stops: before t_hit
+                         record=keep)
         logs.append(log)
         # 3. swing
         ends = block_ends(s_start, s_hit, ctl.substeps)
@@ -118,16 +120,17 @@ class TrialRunner:
         # 4. brake, then hold, until the next bounce
         s_brake = min(s_hit + round(BRAKE_DURATION / h), s_end)
         ends = block_ends(s_hit, s_brake, ctl.substeps)
-        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends, s_hit), ref.watch)
+        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends, s_hit), ref.watch, record=keep)
         logs.append(log)
         if not stopped and s_brake < s_end:
             ends = block_ends(s_brake, s_end, idle_substeps)
-            log, stopped = ctl.run(ends, *ctl.hold_reference(sim.joint_positions(), len(ends)), ref.watch)
+            log, stopped = ctl.run(ends, *ctl.hold_reference(sim.joint_positions(), len(ends)), ref.watch,
+                                   record=keep)
             logs.append(log)
         err = execution.error
         outcome = ref.outcome(t_hit, ball_p, ball_v, q_hit, err.rms, err.max, err.clipped_fraction)
-        self._record(recorder, outcome, swing, s_start, BlockLog.concatenate(logs), (position, velocity),
-                     record_every, index, time, topic)
+        self._record(recorder, outcome, swing, s_start, BlockLog.concatenate(logs) if keep else None,
+                     (position, velocity), record_every, index, time, topic)
         return outcome
 
     def _record(self, recorder, outcome: TrialOutcome, swing: Trajectory, s_start: int, log: BlockLog | None,

@@ -39,27 +39,28 @@ _DENSE_SOLVE_COLUMNS = 4
 """Right-hand sides above which a triangular solve unpacks the factor (cached) instead of looping dtpsv."""
 
 
-def _rank_one_update(U: np.ndarray, x: np.ndarray) -> None:
-    """In place, ``U[g] ← U'[g]`` with ``U'[g]ᵀ U'[g] = U[g]ᵀ U[g] + x[g] x[g]ᵀ`` for upper triangular U (F, m, m),
-    x (F, m): F independent updates at once, each O(m²).
+def _rank_one_update(L: np.ndarray, x: np.ndarray) -> None:
+    """In place, ``L[g] ← L'[g]`` with ``L'[g] L'[g]ᵀ = L[g] L[g]ᵀ + x[g] x[g]ᵀ`` for lower triangular L (F, m, m)
+    and x (F, m): F independent updates at once, each O(m²).
 
     The standard rank-one Cholesky update (Golub & Van Loan, *Matrix Computations*, §6.5.4): one Givens-like
-    rotation per row zeroes ``x`` against the diagonal. The F factors share the loop over rows (the Python of one
-    update), each element's arithmetic is that of a single update. ``x`` is overwritten. The diagonals must be > 0.
+    rotation per column zeroes ``x`` against the diagonal. The F factors share the loop over columns (the Python of
+    one update); each element's arithmetic is that of a single update. ``x`` is overwritten. The diagonals must be
+    > 0.
     """
     m = x.shape[1]
     hypot = math.hypot
     for k in range(m):
-        ukk, xk = U[:, k, k], x[:, k]
-        r = np.array([hypot(a, b) for a, b in zip(ukk.tolist(), xk.tolist())])
-        c, s = (r / ukk)[:, None], (xk / ukk)[:, None]
-        U[:, k, k] = r
+        lkk, xk = L[:, k, k], x[:, k]
+        r = np.array([hypot(a, b) for a, b in zip(lkk.tolist(), xk.tolist())])
+        c, s = (r / lkk)[:, None], (xk / lkk)[:, None]
+        L[:, k, k] = r
         if k + 1 < m:
-            row, rest = U[:, k, k + 1:], x[:, k + 1:]
-            row += s * rest
-            row /= c
+            column, rest = L[:, k + 1:, k], x[:, k + 1:]
+            column += s * rest
+            column /= c
             rest *= c
-            rest -= s * row
+            rest -= s * column
 
 
 class _PackedCholesky:
@@ -141,18 +142,19 @@ class _PackedCholesky:
                     factor._dense = factor._dense[:-1, :-1]
             return
         dense = [factor.dense() for factor in factors]
-        trailing = np.stack([L[i + 1:, i + 1:].T for L in dense])  # upper factors of the trailing blocks
-        _rank_one_update(trailing, np.stack([L[i + 1:, i] for L in dense]))
-        lower = np.tri(n - 1, dtype=bool)
-        packed = (n - 1) * n // 2
-        for factor, L, upper in zip(factors, dense, trailing, strict=True):
-            kept = np.zeros((n - 1, n - 1))  # L without row and column i, its trailing block replaced: lower triangular
-            kept[:i, :i] = L[:i, :i]
-            kept[i:, :i] = L[i + 1:, :i]
-            kept[i:, i:] = upper.T
+        kept = np.empty((len(factors), n - 1, n - 1))  # each L without row and column i: lower triangular
+        for K, L in zip(kept, dense, strict=True):
+            K[:i, :i] = L[:i, :i]
+            K[:i, i:] = 0.0
+            K[i:, :i] = L[i + 1:, :i]
+            K[i:, i:] = L[i + 1:, i + 1:]
+        _rank_one_update(kept[:, i:, i:], np.stack([L[i + 1:, i] for L in dense]))  # the trailing blocks
+        lower = np.tri(n - 1, dtype=bool)[i:]  # the rows from i on: the packed rows above i are unchanged
+        start, stop = i * (i + 1) // 2, (n - 1) * n // 2
+        for factor, K in zip(factors, kept, strict=True):
             factor.n = n - 1
-            factor._buffer[:packed] = kept[lower]
-            factor._dense = kept
+            factor._buffer[start:stop] = K[i:][lower]
+            factor._dense = K
 
 
 class CrKR:

@@ -47,6 +47,14 @@ def test_transform_inverse_and_compose():
     np.testing.assert_allclose(a.compose(b).apply(p), a.apply(b.apply(p)))
 
 
+def test_the_true_transform_is_composed_once_and_equals_its_definition():
+    mocap = MotionCapture(robot_to_world=ROBOT_TO_WORLD)
+    truth = mocap.world_to_camera.compose(ROBOT_TO_WORLD).inverse()
+    assert mocap.camera_to_robot_true() is mocap.camera_to_robot_true()  # cached: fixed by the frozen fields
+    np.testing.assert_array_equal(mocap.camera_to_robot_true().rotation, truth.rotation)
+    np.testing.assert_array_equal(mocap.camera_to_robot_true().translation, truth.translation)
+
+
 def test_measurements_in_the_robot_frame():
     t, world = flight()
     mocap = MotionCapture(robot_to_world=ROBOT_TO_WORLD, outlier_probability=0.03, dropout_probability=0.05)

@@ -42,6 +42,36 @@ def test_logged_state_is_the_simulators_state(sim):
     assert log.q.shape == (len(ends), 6) and log.ball_position.shape == (len(ends), 3)
 
 
+def test_an_unrecorded_run_steps_the_same_physics_and_stops_at_the_same_block(sim):
+    """``record=False`` returns no log but the same simulator state and the same stop as a recorded run, for a held
+    reference (written once) and a moving one (written per block), with a watch that stops at the ball's first
+    contact."""
+    p, v = throws(1)
+    ctl = ArmController(sim)
+    ends = np.arange(5, 1801, 5)
+    held = ctl.hold_reference(HOME, len(ends))
+    moving = tuple(x.copy() for x in held)
+    moving[0][:, 0] += np.linspace(0.0, 0.2, len(ends))
+
+    def watch(data, step):
+        return data.ncon > 0
+
+    finals = []
+    for reference in (held, moving):
+        runs = []
+        for record in (True, False):
+            sim.reset(p[0], v[0], q=HOME)
+            log, stopped = ctl.run(ends, *reference, watch, record=record)
+            runs.append((log, stopped, sim.time, sim.data.qpos.copy(), sim.data.qvel.copy()))
+        (log, *recorded), (none, *unrecorded) = runs
+        assert none is None and log is not None and recorded[0]  # the ball bounced: the watch stopped both
+        assert recorded[:2] == unrecorded[:2]
+        np.testing.assert_array_equal(recorded[2], unrecorded[2])
+        np.testing.assert_array_equal(recorded[3], unrecorded[3])
+        finals.append(recorded[2])
+    assert not np.array_equal(*finals)  # the moving reference moved the arm
+
+
 def test_follow_through_blocks_are_sampled_at_their_own_midpoints(sim):
     """Blocks that start at the swing's end are referenced after it (the follow-through), not from its start."""
     from rskills.primitives import Trajectory

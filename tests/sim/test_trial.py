@@ -76,6 +76,21 @@ def test_same_throw_and_swing_give_the_identical_outcome(throw, strike):
     assert _equal(run_trial(sim, throw, strike.swing, strike.t_start), outcomes[0])
 
 
+def test_a_recorded_trial_has_the_outcome_and_final_state_of_an_unrecorded_one(throw, strike, tmp_path):
+    """Only a recorded trial logs its waiting and braking (the controller skips the log otherwise): the physics, the
+    outcome and the simulator's final state are the same bit for bit either way."""
+    from rskills.logs import Recorder
+
+    plain, recorded = Simulator(), Simulator()
+    unrecorded_outcome = run_trial(plain, throw, strike.swing, strike.t_start)
+    with Recorder(tmp_path / "log.mcap", experiment="unit", config={}, seed=0) as rec:
+        recorded_outcome = run_trial(recorded, throw, strike.swing, strike.t_start, recorder=rec)
+    assert _equal(unrecorded_outcome, recorded_outcome) and unrecorded_outcome.hit
+    assert plain.time == recorded.time
+    np.testing.assert_array_equal(plain.data.qpos, recorded.data.qpos)
+    np.testing.assert_array_equal(plain.data.qvel, recorded.data.qvel)
+
+
 def test_missed_ball_is_no_hit_with_a_finite_cost(sim, throw, strike):
     # a swing turning the arm toward +x, away from the ball (which comes in at x < 0)
     away = _quintic(HOME, HOME + np.array([0.6, 0.0, 0.0, 0.0, 0.0, 0.0]))

@@ -39,28 +39,24 @@ _DENSE_SOLVE_COLUMNS = 4
 """Right-hand sides above which a triangular solve unpacks the factor (cached) instead of looping dtpsv."""
 
 
-def _rank_one_update(L: np.ndarray, x: np.ndarray) -> None:
-    """In place, ``L[g] ← L'[g]`` with ``L'[g] L'[g]ᵀ = L[g] L[g]ᵀ + x[g] x[g]ᵀ`` for lower triangular L (F, m, m)
-    and x (F, m): F independent updates at once, each O(m²).
+def _rank_one_update(U: np.ndarray, x: np.ndarray) -> None:
+    """In place, ``U ← U'`` with ``U'ᵀ U' = Uᵀ U + x xᵀ`` for upper triangular U (m, m); O(m²).
 
     The standard rank-one Cholesky update (Golub & Van Loan, *Matrix Computations*, §6.5.4): one Givens-like
-    rotation per column zeroes ``x`` against the diagonal. The F factors share the loop over columns (the Python of
-    one update); each element's arithmetic is that of a single update. ``x`` is overwritten. The diagonals must be
-    > 0.
+    rotation per row zeroes ``x`` against the diagonal. ``x`` is overwritten. U's diagonal must be > 0.
     """
-    m = x.shape[1]
-    hypot = math.hypot
+    m = x.size
     for k in range(m):
-        lkk, xk = L[:, k, k], x[:, k]
-        r = np.array([hypot(a, b) for a, b in zip(lkk.tolist(), xk.tolist())])
-        c, s = (r / lkk)[:, None], (xk / lkk)[:, None]
-        L[:, k, k] = r
+        ukk, xk = U[k, k], x[k]
+        r = math.hypot(ukk, xk)
+        c, s = r / ukk, xk / ukk
+        U[k, k] = r
         if k + 1 < m:
-            column, rest = L[:, k + 1:, k], x[:, k + 1:]
-            column += s * rest
-            column /= c
+            row, rest = U[k, k + 1:], x[k + 1:]
+            row += s * rest
+            row /= c
             rest *= c
-            rest -= s * column
+            rest -= s * row
 
 
 class _PackedCholesky:
@@ -123,38 +119,25 @@ class _PackedCholesky:
         self.n += 1
         self._dense = None
 
-    @staticmethod
-    def delete_row(factors: Sequence[_PackedCholesky], i: int) -> None:
-        """Remove row and column i of ``A = L Lᵀ`` from each of ``factors`` (all of one size n) in O(n²) each.
+    def delete(self, i: int) -> None:
+        """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²).
 
         With ``L = [[L11, 0, 0], [l21ᵀ, l22, 0], [L31, l32, L33]]`` (row/column i in the middle), the matrix
         without row and column i is factored by ``[[L11, 0], [L31, L33']]`` where
-        ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block, done for every factor in one
-        :func:`_rank_one_update`. The last row is simply dropped.
+        ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block. The last row is
+        simply dropped.
         """
-        n = factors[0].n
-        if any(factor.n != n for factor in factors):
-            raise ValueError(f"the factors differ in size: {[factor.n for factor in factors]}")
-        if i == n - 1:
-            for factor in factors:
-                factor.n -= 1
-                if factor._dense is not None:
-                    factor._dense = factor._dense[:-1, :-1]
+        if i == self.n - 1:
+            self.n -= 1
+            if self._dense is not None:
+                self._dense = self._dense[:-1, :-1]
             return
-        dense = [factor.dense() for factor in factors]
-        kept = np.empty((len(factors), n - 1, n - 1))  # each L without row and column i: lower triangular
-        for K, L in zip(kept, dense, strict=True):
-            K[:i, :i] = L[:i, :i]
-            K[:i, i:] = 0.0
-            K[i:, :i] = L[i + 1:, :i]
-            K[i:, i:] = L[i + 1:, i + 1:]
-        _rank_one_update(kept[:, i:, i:], np.stack([L[i + 1:, i] for L in dense]))  # the trailing blocks
-        lower = np.tri(n - 1, dtype=bool)[i:]  # the rows from i on: the packed rows above i are unchanged
-        start, stop = i * (i + 1) // 2, (n - 1) * n // 2
-        for factor, K in zip(factors, kept, strict=True):
-            factor.n = n - 1
-            factor._buffer[start:stop] = K[i:][lower]
-            factor._dense = K
+        L = self.dense()
+        trailing = L[i + 1:, i + 1:].T.copy()  # upper factor of the trailing block
+        _rank_one_update(trailing, L[i + 1:, i].copy())
+        kept = np.delete(np.delete(L, i, axis=0), i, axis=1)
+        kept[i:, i:] = trailing.T
+        self.set_dense(kept)
 
 
 class CrKR:
@@ -419,8 +402,8 @@ class CrKR:
             data = getattr(self, name)
             data[i: n - 1] = data[i + 1: n]
         self._n = n - 1
-        _PackedCholesky.delete_row(self._factors, i)
         for g, factor in enumerate(self._factors):
+            factor.delete(i)
             if i < n - 1:  # rows of L⁻¹Γ above i are unchanged, and all of them when the last sample goes
                 columns = self._columns(g)
                 self._B[: n - 1, columns] = factor.solve(self._Gamma[: n - 1, columns])

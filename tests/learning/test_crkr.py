@@ -148,42 +148,6 @@ def test_remove_equals_a_refit_without_the_sample(kernels):
     assert_same_model(model, refit(kernels, S[keep], GAMMA[keep], COSTS[keep]))
 
 
-def test_one_removal_of_many_factors_equals_each_factors_own_bit_for_bit():
-    """The factors of one kernel per output are updated together (one loop over the trailing block's columns): each
-    ends as it would alone, to the last bit, and the next solves match too."""
-    from rskills.learning.crkr import _PackedCholesky
-
-    rng = np.random.default_rng(4)
-    n, i = 40, 11
-    row = rng.normal(size=n)
-
-    def factors():
-        out = []
-        for scale in (0.5, 1.0, 2.0):
-            K = SEARD(1.0, np.full(D, scale))(S[:n], S[:n]) + np.diag(LAM * COSTS[:n] + 1e-10)
-            factor = _PackedCholesky(1e-10)
-            factor.set_dense(np.linalg.cholesky(K))
-            factor.append(row, 3.0)  # unpacked afresh by the removal, as after an add
-            out.append(factor)
-        return out
-
-    together, alone = factors(), factors()
-    before = [f.dense() @ f.dense().T for f in alone]
-    _PackedCholesky.delete_row(together, i)
-    for factor in alone:
-        _PackedCholesky.delete_row([factor], i)
-    b = rng.normal(size=(n, 1))
-    for a, f, A in zip(together, alone, before, strict=True):
-        assert a.n == f.n == n
-        np.testing.assert_array_equal(a.packed, f.packed)
-        np.testing.assert_array_equal(a.dense(), f.dense())
-        np.testing.assert_array_equal(a.solve(b), f.solve(b))
-        kept = np.delete(np.delete(A, i, 0), i, 1)  # and it factors the matrix without row and column i
-        np.testing.assert_allclose(a.dense() @ a.dense().T, kept, rtol=0, atol=1e-9 * np.abs(kept).max())
-    with pytest.raises(ValueError, match="differ in size"):
-        _PackedCholesky.delete_row([together[0], factors()[0]], 0)
-
-
 def test_remove_every_sample_gives_the_prior_back():
     model = refit(SHARED, S[:3], GAMMA[:3], COSTS[:3])
     for _ in range(3):

@@ -22,6 +22,10 @@ What makes a local sweep start sooner (``make bench-sweep`` measured each):
 - each job's config is composed on its worker, as joblib's workers do, instead of one after the other in the
   driver before the job can be submitted.
 
+And what makes a local instance's own processes wake less on the jobs' cores: its workers at niceness 0 and
+quieter timers (``local.system_config``, ``ray.init``'s ``_system_config``), and the log monitor's and dashboard
+agent's intervals (``local.env``, set while the instance starts); :mod:`.config` says what each one does.
+
 A job whose worker dies is retried by Ray up to ``remote.max_retries`` times (it resumes from its last epoch's
 checkpoint); after that it is a failed job, reported after the others have run (:func:`._jobs.died`).
 """
@@ -94,7 +98,8 @@ class RayLauncher(Launcher):
         The cluster to join (``host:port``, ``auto``); None: ``RAY_ADDRESS`` if set, else a local instance.
     local : mapping
         ``ray.init`` options of a local instance only (``num_cpus``: None = all cores; ``object_store_memory``;
-        ``system_config``: Ray's settings, ``ray.init``'s ``_system_config``, e.g. ``worker_niceness``).
+        ``system_config``: Ray's settings, ``ray.init``'s ``_system_config``, e.g. ``worker_niceness``; ``env``:
+        environment variables that Ray's own processes read, set while the instance starts).
     init : mapping
         Further ``ray.init`` options, local or not (``namespace``, ``log_to_driver``, ...).
     remote : mapping
@@ -123,6 +128,7 @@ class RayLauncher(Launcher):
             runtime_env["env_vars"] = {**runtime_env.get("env_vars", {}), **self.env}
             return {**self.init, "address": address, "runtime_env": runtime_env}
         local = dict(self.local)
+        local.pop("env", None)  # not a ray.init option: the environment the instance starts in (start)
         system_config = local.pop("system_config", None)
         if system_config:
             local["_system_config"] = system_config
@@ -146,7 +152,8 @@ class RayLauncher(Launcher):
             return False
         log.info("Ray: %s", f"joining the cluster at {address}" if address else "starting a local instance")
         if address is None:
-            with _environment(self.env):  # the raylet, and so every worker, inherits it
+            ray_env = {str(k): str(v) for k, v in (self.local.get("env") or {}).items()}
+            with _environment({**ray_env, **self.env}):  # the raylet, and so every worker, inherits it
                 ray.init(**self.init_options(address))
         else:
             ray.init(**self.init_options(address))

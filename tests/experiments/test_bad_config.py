@@ -34,6 +34,7 @@ BAD = [  # (overrides, the key the message must name)
     (["experiment=fig9", "experiment.kernel=rbf"], "experiment.kernel"),
     (["experiment=fig9", "experiment.features=landing"], "experiment.features"),
     (["experiment=fig9", "experiment.prior_mean=demonstrations"], "experiment.prior_mean"),
+    (["experiment=beyond", "experiment.features=launch"], "experiment.features"),
     (["experiment=fig9", "experiment.evaluation=validation", "experiment.test_throws=101"], "experiment.test_throws"),
     (["experiment=fig9", "experiment.test_throws=51"], "experiment.test_throws"),  # the test set has 50
     (["experiment=fig9", "experiment.final_throws=201"], "experiment.final_throws"),

@@ -25,10 +25,10 @@ Topics written:
   tracker had no estimate, when the goal is NaN and the trial infeasible);
 - ``/epoch`` — per epoch (time = epoch): ``test_hit_rate``, ``test_success_rate``, ``test_return_rate`` (successes
   landing on the far half, :mod:`rskills.sim.referee`), ``test_cost``, ``test_infeasible_rate``,
-  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``lam`` (CrKR's λ in the epoch),
-  ``seconds_per_trial``,
-  ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms over the epoch's trials); the
-  ``test_*`` rates are the evaluation set's (a validation run's config says ``evaluation: validation``);
+  ``train_hit_rate``, ``train_success_rate``, ``samples`` (collected), ``regressed_on``, ``lam`` (CrKR's λ in the
+  epoch), ``seconds_per_trial``, ``state_error_position`` [m] and ``state_error_velocity`` [m/s] (mean error norms
+  over the epoch's trials); the ``test_*`` rates are the evaluation set's (a validation run's config says
+  ``evaluation: validation``);
 - ``/final`` — once, after the last epoch (time = the last epoch + 1), if ``final_throws``: ``final_hit_rate``,
   ``final_success_rate``, ``final_return_rate``, ``final_cost``, ``final_infeasible_rate``, ``final_throws``;
 - ``/trial/...`` — the planned and executed trajectories, ball, paddle, arm and outcome (:mod:`rskills.sim.trial`)

@@ -169,6 +169,15 @@ def swing_limits(robot: RobotSpec = BIOROB) -> Limits:
     return Limits((robot.lower, robot.upper), (-robot.velocity_limit, robot.velocity_limit))
 
 
+def strike_goal(kin: Kinematics, point, normal=NORMAL,
+                paddle_velocity=PADDLE_VELOCITY) -> tuple[np.ndarray, np.ndarray, float]:
+    """The scripted strike's joint goal for hitting the ball at ``point`` (3,) [m]: the pose (6,) [rad] that puts the
+    paddle there with face ``normal`` (:func:`aim`), the joint velocities (6,) [rad/s] that move it at
+    ``paddle_velocity`` (:func:`strike_velocity`), and the aim's position error [m]."""
+    q_goal, aim_error = aim(kin, point, normal)
+    return q_goal, strike_velocity(kin, q_goal, paddle_velocity), aim_error
+
+
 def backswing_start(q_hit, qd_hit, robot: RobotSpec = BIOROB) -> np.ndarray:
     """The swing's start pose at rest: ``q_hit − BACKSWING · q̇_hit``, inside ``robot``'s joint limits."""
     return np.clip(np.asarray(q_hit) - BACKSWING * np.asarray(qd_hit), robot.lower + START_MARGIN,
@@ -201,8 +210,7 @@ def scripted_swing(sim: Simulator, throw, *, hit_y: float = HIT_Y, normal=NORMAL
     if kin.robot != robot:
         raise ValueError(f"the kinematics are of robot {kin.robot.name}, the simulator's is {robot.name} (or its "
                          f"limits differ): build them with Kinematics(sim.model, sim.robot)")
-    q_goal, aim_error = aim(kin, x[k], normal)
-    qd_goal = strike_velocity(kin, q_goal, paddle_velocity)
+    q_goal, qd_goal, aim_error = strike_goal(kin, x[k], normal, paddle_velocity)
     planner = qpmp if qpmp is not None else default_planner()
     swing = planner.generate(backswing_start(q_goal, qd_goal, robot), np.zeros(6), q_goal, qd_goal, duration,
                              limits=swing_limits(robot)).trajectory

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from rskills.sim.scripted import NORMAL, PADDLE_VELOCITY, Kinematics, aim, strike_velocity
+from rskills.sim.scripted import Kinematics, strike_goal
 from rskills.skill.arrival import arrival
 from rskills.skill.strike import OUTPUT_DIM, make_goal
 
@@ -41,5 +41,5 @@ class ArrivalPrior:
         t_hit, there = arrival(state, self.decision_time)
         if not np.isfinite(t_hit):
             return np.full(OUTPUT_DIM, np.nan)
-        q_hit, _ = aim(self.kinematics, there[:3], NORMAL)
-        return make_goal(q_hit, strike_velocity(self.kinematics, q_hit, PADDLE_VELOCITY), t_hit)
+        q_hit, qd_hit, _ = strike_goal(self.kinematics, there[:3])
+        return make_goal(q_hit, qd_hit, t_hit)

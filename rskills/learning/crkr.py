@@ -40,19 +40,21 @@ _DENSE_SOLVE_COLUMNS = 4
 
 
 def _rank_one_update(U: np.ndarray, x: np.ndarray) -> None:
-    """In place, ``U ← U'`` with ``U'ᵀ U' = Uᵀ U + x xᵀ`` for upper triangular U (m, m); O(m²).
+    """In place, ``U ← U'`` with ``U'ᵀ U' = Uᵀ U + x xᵀ`` for upper triangular U (..., m, m); O(m²) each.
 
     The standard rank-one Cholesky update (Golub & Van Loan, *Matrix Computations*, §6.5.4): one Givens-like
-    rotation per row zeroes ``x`` against the diagonal. ``x`` is overwritten. U's diagonal must be > 0.
+    rotation per row zeroes ``x`` (..., m) against the diagonal. Leading dimensions are a batch of independent
+    updates (one per factor), done in the same loop: each entry gets the same floating-point operations as in
+    an update of its own. ``x`` is overwritten. U's diagonal must be > 0.
     """
-    m = x.size
+    m = x.shape[-1]
     for k in range(m):
-        ukk, xk = U[k, k], x[k]
-        r = math.hypot(ukk, xk)
-        c, s = r / ukk, xk / ukk
-        U[k, k] = r
+        ukk, xk = U[..., k, k], x[..., k]
+        r = np.array([math.hypot(a, b) for a, b in zip(ukk.ravel().tolist(), xk.ravel().tolist())]).reshape(ukk.shape)
+        c, s = (r / ukk)[..., None], (xk / ukk)[..., None]
+        U[..., k, k] = r
         if k + 1 < m:
-            row, rest = U[k, k + 1:], x[k + 1:]
+            row, rest = U[..., k, k + 1:], x[..., k + 1:]
             row += s * rest
             row /= c
             rest *= c
@@ -63,7 +65,9 @@ class _PackedCholesky:
     """Lower triangular L (n, n) stored row after row (row-major packed) in a growable 1-D buffer.
 
     Row-major packed lower L is column-major packed upper Lᵀ, the layout BLAS ``dtpsv`` reads; so
-    ``L x = b`` is ``dtpsv(uplo="U", trans="T")`` on the buffer, without a copy.
+    ``L x = b`` is ``dtpsv(uplo="U", trans="T")`` on the buffer, without a copy. A dense copy of L is kept
+    from a refactorisation or deletion, or made when a solve needs it, until the next :meth:`append`; whether
+    it is kept decides which BLAS routine a solve uses, so the rule is part of the factor's numerics.
     """
 
     def __init__(self, jitter: float) -> None:
@@ -89,14 +93,14 @@ class _PackedCholesky:
         n = L.shape[0]
         self._reserve(n)
         self.n = n
-        self._buffer[: n * (n + 1) // 2] = L[np.tri(n, dtype=bool)]
         self._dense = np.tril(L)
+        self._buffer[: n * (n + 1) // 2] = self._dense[_lower(n)]
 
     def dense(self) -> np.ndarray:
         """L as a dense (n, n) array (cached until the factor changes)."""
         if self._dense is None:
             dense = np.zeros((self.n, self.n))
-            dense[np.tri(self.n, dtype=bool)] = self.packed
+            dense[_lower(self.n)] = self.packed
             self._dense = dense
         return self._dense
 
@@ -107,6 +111,8 @@ class _PackedCholesky:
         if b.ndim == 1:
             return blas.dtpsv(self.n, self.packed, b, lower=0, trans=1)
         if b.shape[1] <= _DENSE_SOLVE_COLUMNS and self._dense is None:
+            if b.shape[1] == 1:
+                return blas.dtpsv(self.n, self.packed, b[:, 0], lower=0, trans=1)[:, None]
             return np.stack([blas.dtpsv(self.n, self.packed, column, lower=0, trans=1) for column in b.T], axis=1)
         return solve_triangular(self.dense(), b, lower=True, check_finite=False)
 
@@ -120,24 +126,42 @@ class _PackedCholesky:
         self._dense = None
 
     def delete(self, i: int) -> None:
-        """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²).
+        """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²) (:func:`_delete`)."""
+        _delete([self], i)
 
-        With ``L = [[L11, 0, 0], [l21ᵀ, l22, 0], [L31, l32, L33]]`` (row/column i in the middle), the matrix
-        without row and column i is factored by ``[[L11, 0], [L31, L33']]`` where
-        ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block. The last row is
-        simply dropped.
-        """
-        if i == self.n - 1:
-            self.n -= 1
-            if self._dense is not None:
-                self._dense = self._dense[:-1, :-1]
-            return
-        L = self.dense()
-        trailing = L[i + 1:, i + 1:].T.copy()  # upper factor of the trailing block
-        _rank_one_update(trailing, L[i + 1:, i].copy())
-        kept = np.delete(np.delete(L, i, axis=0), i, axis=1)
-        kept[i:, i:] = trailing.T
-        self.set_dense(kept)
+
+def _lower(n: int) -> np.ndarray:
+    """Boolean mask (n, n) of the lower triangle, diagonal included, row-major order = the packed order."""
+    return np.tri(n, dtype=bool)
+
+
+def _delete(factors: Sequence[_PackedCholesky], i: int) -> None:
+    """Remove row and column i of every ``A = L Lᵀ`` of ``factors`` (all n × n), in O(n²) each.
+
+    With ``L = [[L11, 0, 0], [l21ᵀ, l22, 0], [L31, l32, L33]]`` (row/column i in the middle), the matrix
+    without row and column i is factored by ``[[L11, 0], [L31, L33']]`` where
+    ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block, done for all factors in one
+    batched loop. The packed rows above i are kept; the last row is simply dropped.
+    """
+    n = factors[0].n
+    if i == n - 1:
+        for factor in factors:
+            factor.n -= 1
+            if factor._dense is not None:
+                factor._dense = factor._dense[:-1, :-1]
+        return
+    dense = [factor.dense() for factor in factors]
+    trailing = np.stack([L[i + 1:, i + 1:].T for L in dense])  # upper factors of the trailing blocks
+    _rank_one_update(trailing, np.stack([L[i + 1:, i] for L in dense]))
+    start, lower = i * (i + 1) // 2, _lower(n - 1)[i:]
+    for factor, L, block in zip(factors, dense, trailing):
+        kept = np.empty((n - 1, n - 1))
+        kept[:i, :i] = L[:i, :i]
+        kept[:i, i:] = 0.0
+        kept[i:, :i] = L[i + 1:, :i]
+        kept[i:, i:] = block.T
+        factor.n, factor._dense = n - 1, kept
+        factor._buffer[start: (n - 1) * n // 2] = kept[i:][lower]
 
 
 class CrKR:
@@ -208,6 +232,7 @@ class CrKR:
         self._Gamma = np.empty((0, 0))
         self._c = np.empty(0)
         self._B = np.empty((0, 0))  # L⁻¹ Γ, one block of columns per factor
+        self._scaled = [np.empty((0, 0)) for _ in self.kernels]  # the states in each kernel's scaled form
         self._factors = [_PackedCholesky(self.jitter) for _ in self.kernels]
 
     # ------------------------------------------------------------------------------------------ checks
@@ -244,6 +269,11 @@ class CrKR:
             if n:
                 grown[:n] = getattr(self, name)[:n]
             setattr(self, name, grown)
+        for g, scaled in enumerate(self._scaled):
+            grown = np.empty((capacity, self._d))
+            if n:
+                grown[:n] = scaled[:n]
+            self._scaled[g] = grown
 
     # ---------------------------------------------------------------------------------------- training
 
@@ -280,6 +310,7 @@ class CrKR:
         n = self._n = S.shape[0]
         self._S[:n], self._Gamma[:n], self._c[:n] = S, Gamma, costs
         for g in range(len(self.kernels)):
+            self._scaled[g][:n] = self.kernels[g].scaled(S)
             self._factors[g] = _PackedCholesky(self.jitter)
             self._refactor(g)
         return self
@@ -305,13 +336,14 @@ class CrKR:
         for g in range(len(self.kernels)):
             self._factors[g] = _PackedCholesky(self.jitter)
             if self._n:
+                self._scaled[g][: self._n] = self.kernels[g].scaled(self._S[: self._n])
                 self._refactor(g)
         return self
 
     def _refactor(self, g: int, jitter: float | None = None) -> None:
         """Factor ``K_g + λC`` of the current data for kernel g from scratch; update its block of L⁻¹Γ."""
         n, factor, columns = self._n, self._factors[g], self._columns(g)
-        K = self.kernels[g](self._S[:n], self._S[:n])
+        K = self.kernels[g].cross(self._scaled[g][:n], self._scaled[g][:n])
         K[np.diag_indices(n)] += self.lam * self._c[:n]
         L, factor.jitter = jittered_cholesky(K, factor.jitter if jitter is None else jitter)
         factor.set_dense(L)
@@ -355,7 +387,8 @@ class CrKR:
         state = s[None, :]
         for g, (kernel, factor) in enumerate(zip(self.kernels, self._factors)):
             columns = self._columns(g)
-            k = kernel(self._S[:n], state)[:, 0]
+            self._scaled[g][n] = kernel.scaled(state)[0]
+            k = kernel.cross(self._scaled[g][:n], self._scaled[g][n: n + 1])[:, 0]
             l = factor.solve(k)  # noqa: E741
             floor = self.lam * cost + factor.jitter
             delta2 = kernel.diag(state)[0] + floor - l @ l
@@ -398,12 +431,11 @@ class CrKR:
         if not -n <= i < n:
             raise IndexError(f"sample index {index} is out of range for {n} samples")
         i %= n
-        for name in ("_S", "_Gamma", "_c"):
-            data = getattr(self, name)
+        for data in (self._S, self._Gamma, self._c, *self._scaled):
             data[i: n - 1] = data[i + 1: n]
         self._n = n - 1
+        _delete(self._factors, i)
         for g, factor in enumerate(self._factors):
-            factor.delete(i)
             if i < n - 1:  # rows of L⁻¹Γ above i are unchanged, and all of them when the last sample goes
                 columns = self._columns(g)
                 self._B[: n - 1, columns] = factor.solve(self._Gamma[: n - 1, columns])
@@ -451,7 +483,7 @@ class CrKR:
                 if return_var:
                     var[:, columns] = kernel.diag(S)[:, None] + extra
                 continue
-            V = factor.solve(kernel(self._S[:n], S))  # (n, m)
+            V = factor.solve(kernel.cross(self._scaled[g][:n], kernel.scaled(S)))  # (n, m)
             mean[:, columns] = V.T @ self._B[:n, columns]
             if return_var:
                 var[:, columns] = np.maximum(kernel.diag(S) - np.einsum("ij,ij->j", V, V), 0.0)[:, None] + extra

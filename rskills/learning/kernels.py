@@ -49,6 +49,17 @@ class Kernel(ABC):
         """Input dimension D the kernel is defined for, or None if it takes inputs of any dimension."""
         return None
 
+    def scaled(self, A: np.ndarray) -> np.ndarray:
+        """Finite inputs A (n, d), *not checked*, in the form :meth:`cross` takes (here A itself).
+
+        A learner that keeps its samples keeps them in this form, so that each prediction scales only the query.
+        """
+        return A
+
+    def cross(self, A_scaled: np.ndarray, B_scaled: np.ndarray) -> np.ndarray:
+        """``k(A, B)`` (n, m) from :meth:`scaled` inputs, not checked; equal bit for bit to ``self(A, B)``."""
+        return self(A_scaled, B_scaled)
+
     @property
     def n_params(self) -> int:
         """Number p of hyper-parameters."""
@@ -127,7 +138,15 @@ class SEARD(Kernel):
     def __call__(self, A, B) -> np.ndarray:
         A = _inputs("kernel input A", A, self.input_dim)
         B = _inputs("kernel input B", B, self.input_dim)
-        return self.variance * np.exp(-0.5 * cdist(A / self.lengthscales, B / self.lengthscales, "sqeuclidean"))
+        return self.cross(self.scaled(A), self.scaled(B))
+
+    def scaled(self, A: np.ndarray) -> np.ndarray:
+        """``A / l`` (n, D): the inputs in length-scale units (A not checked)."""
+        return A / self.lengthscales
+
+    def cross(self, A_scaled: np.ndarray, B_scaled: np.ndarray) -> np.ndarray:
+        """``σ_f² exp(-½ ‖a - b‖²)`` (n, m) for rows of ``A / l`` (n, D) and ``B / l`` (m, D), not checked."""
+        return self.variance * np.exp(-0.5 * cdist(A_scaled, B_scaled, "sqeuclidean"))
 
     def diag(self, A) -> np.ndarray:
         A = _inputs("kernel input A", A, self.input_dim)
@@ -183,7 +202,11 @@ class SE(Kernel):
     def __call__(self, A, B) -> np.ndarray:
         A = _inputs("kernel input A", A, None)
         B = _inputs("kernel input B", B, A.shape[1])
-        return self.variance * np.exp(-0.5 * cdist(A, B, "sqeuclidean") / self.lengthscale**2)
+        return self.cross(A, B)
+
+    def cross(self, A_scaled: np.ndarray, B_scaled: np.ndarray) -> np.ndarray:
+        """``k(A, B)`` (n, m) for A (n, d) and B (m, d) (:meth:`scaled` is the identity), not checked."""
+        return self.variance * np.exp(-0.5 * cdist(A_scaled, B_scaled, "sqeuclidean") / self.lengthscale**2)
 
     def diag(self, A) -> np.ndarray:
         A = _inputs("kernel input A", A, None)

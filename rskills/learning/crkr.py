@@ -75,6 +75,7 @@ class _PackedCholesky:
         self.n = 0
         self._buffer = np.empty(0)
         self._dense: np.ndarray | None = None
+        self._spare = np.empty(0)  # memory for the next dense copy (reused: no fresh pages per deletion)
 
     @property
     def packed(self) -> np.ndarray:
@@ -93,16 +94,29 @@ class _PackedCholesky:
         n = L.shape[0]
         self._reserve(n)
         self.n = n
+        self._release()
         self._dense = np.tril(L)
         self._buffer[: n * (n + 1) // 2] = self._dense[_lower(n)]
 
     def dense(self) -> np.ndarray:
         """L as a dense (n, n) array (cached until the factor changes)."""
         if self._dense is None:
-            dense = np.zeros((self.n, self.n))
+            dense = self._take(self.n)
+            dense[...] = 0.0
             dense[_lower(self.n)] = self.packed
             self._dense = dense
         return self._dense
+
+    def _take(self, n: int) -> np.ndarray:
+        """A C-contiguous (n, n) array on the spare memory (never the dense copy's), for a new dense copy."""
+        spare = self._spare if self._spare.size >= n * n else np.empty((n + _MIN_CAPACITY) ** 2)
+        self._spare = np.empty(0)
+        return spare[: n * n].reshape(n, n)
+
+    def _release(self) -> None:
+        """Drop the dense copy, keeping its memory as the spare."""
+        if self._dense is not None:
+            self._spare, self._dense = _base(self._dense), None
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """``L⁻¹ b`` for b (n,) or (n, m)."""
@@ -123,11 +137,18 @@ class _PackedCholesky:
         self._buffer[start: start + self.n] = row
         self._buffer[start + self.n] = diagonal
         self.n += 1
-        self._dense = None
+        self._release()
 
     def delete(self, i: int) -> None:
         """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²) (:func:`_delete`)."""
         _delete([self], i)
+
+
+def _base(array: np.ndarray) -> np.ndarray:
+    """The 1-D memory a view was made from (the array itself if it owns its memory)."""
+    while array.base is not None:
+        array = array.base
+    return array.reshape(-1)
 
 
 def _lower(n: int) -> np.ndarray:
@@ -155,12 +176,12 @@ def _delete(factors: Sequence[_PackedCholesky], i: int) -> None:
     _rank_one_update(trailing, np.stack([L[i + 1:, i] for L in dense]))
     start, lower = i * (i + 1) // 2, _lower(n - 1)[i:]
     for factor, L, block in zip(factors, dense, trailing):
-        kept = np.empty((n - 1, n - 1))
+        kept = factor._take(n - 1)
         kept[:i, :i] = L[:i, :i]
         kept[:i, i:] = 0.0
         kept[i:, :i] = L[i + 1:, :i]
         kept[i:, i:] = block.T
-        factor.n, factor._dense = n - 1, kept
+        factor.n, factor._spare, factor._dense = n - 1, _base(L), kept
         factor._buffer[start: (n - 1) * n // 2] = kept[i:][lower]
 
 

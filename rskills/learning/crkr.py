@@ -156,13 +156,14 @@ def _lower(n: int) -> np.ndarray:
     return np.tri(n, dtype=bool)
 
 
-def _delete(factors: Sequence[_PackedCholesky], i: int) -> None:
+def _delete(factors: Sequence[_PackedCholesky], i: int, work: list[np.ndarray] | None = None) -> None:
     """Remove row and column i of every ``A = L Lᵀ`` of ``factors`` (all n × n), in O(n²) each.
 
     With ``L = [[L11, 0, 0], [l21ᵀ, l22, 0], [L31, l32, L33]]`` (row/column i in the middle), the matrix
     without row and column i is factored by ``[[L11, 0], [L31, L33']]`` where
     ``L33' L33'ᵀ = L33 L33ᵀ + l32 l32ᵀ``: a rank-one update of the trailing block, done for all factors in one
-    batched loop. The packed rows above i are kept; the last row is simply dropped.
+    batched loop. The packed rows above i are kept; the last row is simply dropped. ``work``, a one-element
+    list, holds memory for the trailing blocks that later deletions reuse.
     """
     n = factors[0].n
     if i == n - 1:
@@ -172,7 +173,12 @@ def _delete(factors: Sequence[_PackedCholesky], i: int) -> None:
                 factor._dense = factor._dense[:-1, :-1]
         return
     dense = [factor.dense() for factor in factors]
-    trailing = np.stack([L[i + 1:, i + 1:].T for L in dense])  # upper factors of the trailing blocks
+    m, work = n - 1 - i, [np.empty(0)] if work is None else work
+    if work[0].size < len(factors) * m * m:
+        work[0] = np.empty(len(factors) * m * m)
+    trailing = work[0][: len(factors) * m * m].reshape(len(factors), m, m)
+    for block, L in zip(trailing, dense):
+        block[...] = L[i + 1:, i + 1:].T  # the upper factor of the trailing block
     _rank_one_update(trailing, np.stack([L[i + 1:, i] for L in dense]))
     start, lower = i * (i + 1) // 2, _lower(n - 1)[i:]
     for factor, L, block in zip(factors, dense, trailing):
@@ -255,6 +261,7 @@ class CrKR:
         self._B = np.empty((0, 0))  # L⁻¹ Γ, one block of columns per factor
         self._scaled = [np.empty((0, 0)) for _ in self.kernels]  # the states in each kernel's scaled form
         self._factors = [_PackedCholesky(self.jitter) for _ in self.kernels]
+        self._work = [np.empty(0)]  # memory reused by remove
 
     # ------------------------------------------------------------------------------------------ checks
 
@@ -455,7 +462,7 @@ class CrKR:
         for data in (self._S, self._Gamma, self._c, *self._scaled):
             data[i: n - 1] = data[i + 1: n]
         self._n = n - 1
-        _delete(self._factors, i)
+        _delete(self._factors, i, self._work)
         for g, factor in enumerate(self._factors):
             if i < n - 1:  # rows of L⁻¹Γ above i are unchanged, and all of them when the last sample goes
                 columns = self._columns(g)

@@ -12,10 +12,14 @@ servo's references are folded into its control (``ctrl + biasprm₀ / gain``, on
 ``biasprm₀`` is zero), so that the engine computes the same motion: the largest difference of the ball's final
 position between the trial and its replay is reported as a check.
 
-Times are process (CPU) times, so that the ratio holds on a loaded machine; the loop and the floor alternate over
-``rounds`` and the ratio is of their medians. The breakdown of a trial (exclusive times per category, see
-:data:`CATEGORIES`) comes from the same runs: each function timed is called a few times per trial, so that reading
-the clock costs little.
+Times are process (CPU) times, so that the ratio holds on a loaded machine. The floor is interleaved with the loop
+trial by trial: right after each trial's simulation its replay runs on the trial's own model and data (timed on its
+own, outside the trial's time), so that both see the host at the same moment (a shared host's speed moves by 2x
+within seconds: whole runs alternated round by round gave ratios from 1.05 to 1.43 in one quiet hour, session 7);
+a trial after a replay took as long as one after none (14.76 against 14.75 ms, 75 trials each). Each timed trial's
+outcome is checked against the capture run's. Over ``rounds`` runs the ratio is of the medians. The breakdown of a
+trial (exclusive times per category, see :data:`CATEGORIES`) comes from the same runs: each function timed is called
+a few times per trial, so that reading the clock costs little.
 """
 
 from __future__ import annotations
@@ -102,6 +106,15 @@ class _Clock:
                     children[-1] += elapsed
         return timed
 
+    @property
+    def inside(self) -> bool:
+        """Whether a call wrapped with ``outer=True`` is running."""
+        return bool(self._children)
+
+    def exclude(self, seconds: float) -> None:
+        """Take ``seconds`` spent inside the running call out of its exclusive time (not out of its inclusive)."""
+        self._children[-1] += seconds
+
 
 @contextmanager
 def _patched(wrappers: dict[tuple[object, str], object]):
@@ -119,11 +132,13 @@ def _patched(wrappers: dict[tuple[object, str], object]):
 class _Steps:
     """Captures a trial's stepping for the floor: per :meth:`Simulator.reset` inside ``play``, the full physics state
     and the actuators' parameters, then every ``advance``'s step count and control (the servo's references folded
-    into it)."""
+    into it). Each segment knows the ``play`` call it belongs to (its index among all ``play`` calls of the run)."""
 
     def __init__(self) -> None:
         self.segments: list[dict] = []
         self.playing = False
+        self.plays = 0
+        self.outcomes: list[tuple[float, float]] = []  # per play: its cost and bounce time, to check a replay
 
     def wrappers(self) -> dict:
         reset, advance, play = Simulator.reset, Simulator.advance, Striker.play
@@ -134,7 +149,8 @@ class _Steps:
             if steps.playing:
                 initial = np.empty(mujoco.mj_stateSize(sim.model, FULL_PHYSICS))
                 mujoco.mj_getState(sim.model, sim.data, initial, FULL_PHYSICS)
-                steps.segments.append({"sim": sim, "state": initial, "key": None, "controls": []})
+                steps.segments.append({"sim": sim, "state": initial, "key": None, "controls": [],
+                                       "play": steps.plays - 1})
 
         def on_advance(sim, n):
             if steps.playing and steps.segments and steps.segments[-1]["sim"] is sim:
@@ -155,22 +171,85 @@ class _Steps:
 
         def on_play(striker, *args, **kwargs):
             steps.playing = True
+            steps.plays += 1
             try:
-                return play(striker, *args, **kwargs)
+                outcome = play(striker, *args, **kwargs)
             finally:
                 steps.playing = False
+            steps.outcomes.append(_signature(outcome))
+            return outcome
 
         return {(Simulator, "reset"): on_reset, (Simulator, "advance"): on_advance, (Striker, "play"): on_play}
 
-    def rollouts(self) -> list[tuple[mujoco.MjModel, np.ndarray, np.ndarray, object]]:
-        """(floor model, initial state (1, nstate), controls (1, steps, nu), the segment: its simulator and the
-        trial's final ball position) per stepped segment."""
+    def rollouts(self) -> list[tuple[mujoco.MjModel, np.ndarray, np.ndarray, dict]]:
+        """(floor model, initial state (1, nstate), controls (1, steps, nu), the segment: its simulator, its ``play``
+        and the trial's final ball position) per stepped segment."""
         out = []
         for segment in self.segments:
             if segment["controls"]:
                 controls = np.concatenate([np.repeat(c[None], n, axis=0) for n, c in segment["controls"]])
                 out.append((segment["model"], segment["state"][None], controls[None], segment))
         return out
+
+
+class _Floor:
+    """Replays, right after each ``play`` of a timed run, the same ``play``'s segments of the capture run with
+    ``mujoco.rollout`` (the same run is deterministic: its k-th ``play`` is the capture's k-th), timing them apart
+    from the trial: their time counts in :attr:`seconds` (only inside a learning-loop trial) and is taken out of the
+    caller's exclusive time.
+
+    The replay steps the trial's own ``MjModel`` and ``MjData`` (the actuators switched to the folded control for
+    the replay's duration, :func:`_folded_actuators`), so that the trial and its floor find the same memory in the
+    caches: a replay on a copy evicts the trial's model and data between trials."""
+
+    def __init__(self, steps: _Steps, clock: _Clock) -> None:
+        self.by_play: defaultdict[int, list] = defaultdict(list)
+        for replay in steps.rollouts():
+            self.by_play[replay[3]["play"]].append(replay)
+        self.outcomes = steps.outcomes
+        self.clock = clock
+        self.plays = 0
+        self.seconds = 0.0
+
+    def wrap(self, play):
+        floor, clock = self, self.clock
+
+        def interleaved(striker, *args, **kwargs):
+            result = play(striker, *args, **kwargs)
+            index, floor.plays = floor.plays, floor.plays + 1
+            if index >= len(floor.outcomes) or _signature(result) != floor.outcomes[index]:
+                raise RuntimeError(f"trial {index} of the timed run differs from the capture run's: the floor would "
+                                   "replay another trial")
+            if not clock.inside:  # outside a learning-loop trial (demonstrations): no floor
+                return result
+            sim = striker.sim
+            with _folded_actuators(sim.model):
+                start = time.process_time()
+                for _, initial, controls, _ in floor.by_play[index]:
+                    rollout.rollout(sim.model, sim.data, initial, controls)
+                elapsed = time.process_time() - start
+            floor.seconds += elapsed
+            clock.exclude(elapsed)  # not the caller's own time
+            return result
+        return interleaved
+
+
+def _signature(outcome) -> tuple[str, str]:
+    """A trial's cost and bounce time, exactly (as text: NaN equals NaN)."""
+    return repr(float(outcome.cost)), repr(float(outcome.t_bounce))
+
+
+@contextmanager
+def _folded_actuators(model: mujoco.MjModel):
+    """``model``'s actuators take the folded control (as :func:`_floor_model`'s) until the block ends."""
+    bias, limited = model.actuator_biasprm[:, 0].copy(), model.actuator_ctrllimited.copy()
+    model.actuator_biasprm[:, 0] = 0.0
+    model.actuator_ctrllimited[:] = 0
+    try:
+        yield
+    finally:
+        model.actuator_biasprm[:, 0] = bias
+        model.actuator_ctrllimited[:] = limited
 
 
 def _floor_model(model: mujoco.MjModel) -> mujoco.MjModel:
@@ -232,17 +311,6 @@ def _replay_difference(model, initial, controls, segment) -> float:
     return float(np.max(np.abs(final[ball:ball + 3] - segment["final_ball"])))
 
 
-def _floor_seconds(replays) -> float:
-    data = {}
-    start = time.process_time()
-    for model, initial, controls, _ in replays:
-        d = data.get(id(model))
-        if d is None:
-            d = data[id(model)] = mujoco.MjData(model)
-        rollout.rollout(model, d, initial, controls)
-    return time.process_time() - start
-
-
 def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, test_throws: int = 50,
                          rounds: int = 3, seed: int = 0) -> dict:
     """One epoch of Fig. 9's learning loop: a trial's simulation against the engine's floor, and its breakdown.
@@ -254,7 +322,7 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
     train_throws, test_throws : int
         The epoch's trials.
     rounds : int
-        Timed runs of the loop, each followed by a timed floor.
+        Timed runs of the loop, each trial followed by its floor.
     seed : int
         The run's seed.
     """
@@ -266,19 +334,26 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
     rounds_out, floors = [], []
     for _ in range(rounds):
         clock = _Clock()
-        _run(cfg, {(owner, name): clock.wrap(owner.__dict__[name], key, f"{owner.__name__}.{name}", key == "loop")
-                   for key, targets in CATEGORIES.items() for owner, name in targets})
+        wrappers = {(owner, name): clock.wrap(owner.__dict__[name], key, f"{owner.__name__}.{name}", key == "loop")
+                    for key, targets in CATEGORIES.items() for owner, name in targets}
+        floor = _Floor(steps, clock)
+        wrappers[Striker, "play"] = floor.wrap(wrappers[Striker, "play"])
+        _run(cfg, wrappers)
+        if floor.plays != steps.plays:
+            raise RuntimeError(f"the timed run played {floor.plays} trials, the capture run {steps.plays}: the floor "
+                               "would replay other trials")
         rounds_out.append(clock)
-        floors.append(_floor_seconds(replays))
+        floors.append(floor.seconds)
     trials = rounds_out[0].calls["LearningLoop.trial"]
     median = lambda values: statistics.median(values) / trials
     floor_s = median(floors)
     sim_all = [c.inclusive["Striker.play"] / trials for c in rounds_out]
     sim_s = statistics.median(sim_all)
-    loop_s = median([c.inclusive["LearningLoop.trial"] for c in rounds_out])
+    loop_s = median([c.inclusive["LearningLoop.trial"] - f for c, f in zip(rounds_out, floors)])
     breakdown = {key: median([c.exclusive[key] for c in rounds_out]) for key in CATEGORIES}
     breakdown["physics"] = floor_s
     breakdown["stepping_python"] = breakdown.pop("stepping") - floor_s
+    ratios = [c.inclusive["Striker.play"] / f for c, f in zip(rounds_out, floors)]
     total_steps = sum(r[2].shape[1] for r in replays)
     ratio = sim_s / floor_s
     return {
@@ -287,7 +362,8 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
                     "physics_steps_per_trial": total_steps / trials,
                     "floor_replay_ball_difference_m": drift,
                     "breakdown_ms_per_trial": {key: 1e3 * value for key, value in breakdown.items()},
-                    "loop_trial_ms": 1e3 * loop_s, "loop_trial_over_floor": loop_s / floor_s},
+                    "loop_trial_ms": 1e3 * loop_s, "loop_trial_over_floor": loop_s / floor_s,
+                    "trial_over_floor_per_round": ratios, "interleaved": "per trial"},
         "ours": {"label": "Striker.play (collision check, control, physics, referee, records), per trial",
                  "seconds_median": sim_s, "seconds_min": min(sim_all), "repeats": rounds},
         "baselines": {"floor": {"label": "mujoco.rollout of the same steps (the engine alone)",

@@ -14,7 +14,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from .schema import NamedArrays, decode_tensor, encode_tensor
+from .schema import NamedArrays, decode_tensor, fill_tensor
 
 TRAJECTORY_KINDS = ("demo", "planned", "executed", "reference")
 Scalar = bool | int | float
@@ -89,8 +89,11 @@ def check_scalar(topic: str, name: str, value: Any) -> Scalar:
 
 
 def _pack(rtype: str, time: float, attrs: dict[str, Any], arrays: dict[str, Any]) -> bytes:
-    msg = NamedArrays(type=rtype, time=time, attrs={k: json.dumps(v) for k, v in attrs.items()},
-                      arrays=[encode_tensor(k, v) for k, v in arrays.items() if v is not None])
+    msg = NamedArrays(type=rtype, time=time, attrs={k: json.dumps(v) for k, v in attrs.items()})
+    add = msg.arrays.add
+    for k, v in arrays.items():
+        if v is not None:
+            fill_tensor(add(), k, v)
     return msg.SerializeToString(deterministic=True)
 
 

@@ -41,6 +41,8 @@ SUBSTEPS = 3
 """Physics steps per control block (1/600 s at the 1/1800 s timestep); must divide :data:`world.STEPS_PER_FRAME`."""
 FEEDFORWARD_STRIDE = 4
 """Control blocks between two inverse-dynamics evaluations (linear interpolation in between)."""
+FEEDFORWARD_CHUNK = 60
+"""Blocks of a lazy :class:`Feedforward` evaluated at a time (0.1 s of 3-step blocks)."""
 _PLAIN_ADVANCE = Simulator.advance
 """``Simulator.advance`` as defined (a subclass's or a wrapper's own is called instead of ``mj_step``)."""
 _STATE_QPOS_QVEL = int(mujoco.mjtState.mjSTATE_QPOS | mujoco.mjtState.mjSTATE_QVEL)
@@ -134,6 +136,53 @@ class Execution:
         return Trajectory(self.t, self.log.q[:k], qd, np.gradient(qd, self.t, axis=0))
 
 
+class Feedforward:
+    """Inverse-dynamics torques along a reference, evaluated on demand: at every ``feedforward_stride``-th sample
+    and the last (:meth:`ArmController.inverse_dynamics`), linearly interpolated between them.
+
+    The samples at which inverse dynamics is evaluated are fixed by the whole reference, so any rows asked for equal
+    the same rows of the whole (each interpolated between the same two evaluated samples).
+
+    Parameters
+    ----------
+    controller : ArmController
+        Whose inverse dynamics and stride.
+    q, qd, qdd : (K, dofs) arrays
+        The reference [rad], [rad/s], [rad/s²].
+    """
+
+    def __init__(self, controller: ArmController, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> None:
+        self._controller, self._q, self._qd, self._qdd = controller, q, qd, qdd
+        n = len(q)
+        keep = np.arange(0, n, controller.feedforward_stride)
+        if n and keep[-1] != n - 1:
+            keep = np.append(keep, n - 1)
+        self._keep = keep
+        self._tau = np.empty((len(keep), controller.dofs))
+        self._done = 0  # evaluated: the first _done samples of keep
+
+    def __len__(self) -> int:
+        return len(self._q)
+
+    def rows(self, start: int, stop: int) -> np.ndarray:
+        """The feedforward of rows ``[start, stop)`` [N·m], (stop − start, dofs)."""
+        if not 0 <= start <= stop <= len(self):
+            raise ValueError(f"rows [{start}, {stop}) outside the reference's {len(self)}")
+        if start == stop:
+            return np.empty((0, self._controller.dofs))
+        keep = self._keep
+        need = min(int(np.searchsorted(keep, stop - 1)) + 1, len(keep))  # up to the sample at or after stop − 1
+        if need > self._done:
+            at = keep[self._done:need]
+            self._tau[self._done:need] = self._controller.inverse_dynamics(self._q[at], self._qd[at], self._qdd[at])
+            self._done = need
+        if len(keep) == len(self):  # every sample evaluated (stride 1)
+            return self._tau[start:stop].copy()
+        k = np.arange(start, stop)
+        tau = self._tau[:need]
+        return np.stack([np.interp(k, keep[:need], tau[:, j]) for j in range(self._controller.dofs)], axis=1)
+
+
 class ArmController:
     """Computed-torque + PD execution of joint references on a :class:`Simulator` (see the module docstring).
 
@@ -203,22 +252,12 @@ class ArmController:
 
     def feedforward(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> np.ndarray:
         """Inverse dynamics every ``feedforward_stride`` samples (and the last), linearly interpolated, (K, dofs)."""
-        n = len(q)
-        if n == 0:
-            return np.empty((0, self.dofs))
-        keep = np.arange(0, n, self.feedforward_stride)
-        if keep[-1] != n - 1:
-            keep = np.append(keep, n - 1)
-        tau = self.inverse_dynamics(q[keep], qd[keep], qdd[keep])
-        if len(keep) == n:
-            return tau
-        k = np.arange(n)
-        return np.stack([np.interp(k, keep, tau[:, j]) for j in range(self.dofs)], axis=1)
+        return Feedforward(self, q, qd, qdd).rows(0, len(q))
 
     # ------------------------------------------------------------------------------------- execution
 
-    def run(self, ends: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray, tau_ff: np.ndarray,
-            watch=None, record: bool = True) -> tuple[BlockLog | None, bool]:
+    def run(self, ends: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray, tau_ff: np.ndarray | Feedforward,
+            watch=None, record: bool | str = True) -> tuple[BlockLog | None, bool]:
         """Run control blocks ending at global steps ``ends`` (K,) with per-block references (K, dofs).
 
         Parameters
@@ -226,25 +265,31 @@ class ArmController:
         ends : (K,) int array
             Block ends, from :func:`block_ends`; the first block starts at the simulator's current step.
         q_ref, qd_ref, tau_ff : (K, dofs) arrays
-            Reference position [rad], velocity [rad/s] and feedforward torque [N·m] held over each block.
+            Reference position [rad], velocity [rad/s] and feedforward torque [N·m] held over each block;
+            ``tau_ff`` may be a :class:`Feedforward`, evaluated :data:`FEEDFORWARD_CHUNK` blocks at a time as the run
+            reaches them.
         watch : callable, optional
             ``watch(data, step) -> bool`` called after a block when MuJoCo reports contacts (and after the first
             block without them again); True stops the run.
-        record : bool
-            Whether to sample the state at the blocks' ends (the log); False runs the same physics and returns no
-            log (a trial nobody records needs none of its waiting and braking).
+        record : bool or "joints"
+            What to sample at the blocks' ends: True the whole log; ``"joints"`` the arm's joints only (the log's
+            ``step``, ``q``, ``qd`` and ``torque``; its ball and paddle arrays empty, (0, 3): what a swing's tracking
+            error needs); False nothing (no log: a trial nobody records needs none of its waiting and braking). The
+            physics is the same in all three.
 
         Returns
         -------
         log : BlockLog or None
-            The blocks actually run (None if not ``record``).
+            The blocks actually run (None if ``record`` is False).
         stopped : bool
             Whether ``watch`` stopped the run early.
         """
+        if record not in (True, False, "joints"):
+            raise ValueError(f"record must be True, False or 'joints', got {record!r}")
         sim, m, d = self.sim, self.sim.model, self.sim.data
         k_total = len(ends)
         if k_total == 0:
-            if not record:
+            if record is False:
                 return None, False
             empty = np.empty((0, self.dofs))
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
@@ -252,67 +297,70 @@ class ArmController:
         if np.any(np.abs(q_ref) > sim.ctrl_bound):
             raise SwingRefused("a reference position is outside the actuators' control range")
         sim.servo(self.kp, self.kd)  # then write only what changes per block
-        bias = tau_ff + self.kd * qd_ref  # biasprm[0]: τ = kp (q_ref − q) − kd q̇ + (τ_ff + kd q̇_ref)
+        lazy = isinstance(tau_ff, Feedforward)
+        if lazy:
+            bias, filled = np.empty((k_total, self.dofs)), 0  # rows [0, filled) written
+        else:  # biasprm[0]: τ = kp (q_ref − q) − kd q̇ + (τ_ff + kd q̇_ref)
+            bias, filled = tau_ff + self.kd * qd_ref, k_total
         steps = np.diff(np.concatenate([[round(d.time / m.opt.timestep)], ends])).tolist()
         if min(steps) < 1:
             raise ValueError("block ends must be after the simulator's current step and increasing")
-        # views bound once (slices where the addresses are contiguous): the loop is the hot path, and one
-        # mj_getState per block (qpos and qvel together) is cheaper than copying four slices
+        # views bound once (slices where the addresses are contiguous): the loop is the hot path
         bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
         # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
         advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
         contacts = watch is not None
         # a held reference (every block's the same, e.g. :meth:`hold_reference`) is written once
-        held = bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
+        held = not lazy and bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
         if held:
             bias_col[:] = bias[0]
             ctrl[:] = q_ref[0]
-        if not record:
-            return None, self._run_unrecorded(steps, ends, bias, q_ref, held, advance, watch if contacts else None)
-        paddle_p = d.site_xpos[self._paddle_site]
-        states = np.empty((k_total + 1, m.nq + m.nv))
-        pp = np.empty((k_total, 3))
-        spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
-        get(m, d, states[0], spec)
+        full, joints = record is True, record == "joints"
+        if full:  # one mj_getState per block (qpos and qvel together) is cheaper than copying four slices
+            states = np.empty((k_total + 1, m.nq + m.nv))
+            pp, paddle_p = np.empty((k_total, 3)), d.site_xpos[self._paddle_site]
+            spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
+            get(m, d, states[0], spec)
+        elif joints:  # two slices are cheaper than the whole state
+            qs, qds = np.empty((k_total + 1, self.dofs)), np.empty((k_total + 1, self.dofs))
+            qpos, qvel = d.qpos[self._qsl], d.qvel[self._vsl]
+            qs[0], qds[0] = qpos, qvel
         stopped = had_contacts = False
         k = 0
         for k in range(k_total):
             if not held:
+                if k == filled:  # a lazy feedforward's next chunk
+                    filled = min(k + FEEDFORWARD_CHUNK, k_total)
+                    bias[k:filled] = tau_ff.rows(k, filled) + self.kd * qd_ref[k:filled]
                 bias_col[:] = bias[k]
                 ctrl[:] = q_ref[k]
             advance(steps[k])
-            get(m, d, states[k + 1], spec)
-            pp[k] = paddle_p
+            if full:
+                get(m, d, states[k + 1], spec)
+                pp[k] = paddle_p
+            elif joints:
+                qs[k + 1] = qpos
+                qds[k + 1] = qvel
             if contacts and (d.ncon or had_contacts):  # also once after contacts end
                 had_contacts = bool(d.ncon)
                 if watch(d, int(ends[k])):
                     stopped = True
                     break
+        if record is False:
+            return None, stopped
         n = k + 1
-        qpos, qvel = states[:n + 1, :m.nq], states[:n + 1, m.nq:]
-        qs, qds = qpos[:, self._qsl], qvel[:, self._vsl]
-        bp = qpos[1:, self._ball_q:self._ball_q + 3]
-        bvel = qvel[1:, self._ball_v:self._ball_v + 3]
-        torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau_ff[:n]
-        return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp.copy(), bvel.copy(), pp[:n], torque), stopped
-
-    def _run_unrecorded(self, steps: list[int], ends: np.ndarray, bias: np.ndarray, q_ref: np.ndarray, held: bool,
-                        advance, watch) -> bool:
-        """:meth:`run`'s loop without the log (the references of a ``held`` run are already written); returns
-        whether ``watch`` stopped it."""
-        m, d = self.sim.model, self.sim.data
-        bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
-        had_contacts = False
-        for k, n in enumerate(steps):
-            if not held:
-                bias_col[:] = bias[k]
-                ctrl[:] = q_ref[k]
-            advance(n)
-            if watch is not None and (d.ncon or had_contacts):  # also once after contacts end
-                had_contacts = bool(d.ncon)
-                if watch(d, int(ends[k])):
-                    return True
-        return False
+        if full:
+            qpos_all, qvel_all = states[:n + 1, :m.nq], states[:n + 1, m.nq:]
+            qs, qds = qpos_all[:, self._qsl], qvel_all[:, self._vsl]
+            bp = qpos_all[1:, self._ball_q:self._ball_q + 3].copy()
+            bvel = qvel_all[1:, self._ball_v:self._ball_v + 3].copy()
+            pp = pp[:n]
+        else:
+            qs, qds = qs[:n + 1], qds[:n + 1]
+            bp = bvel = pp = np.empty((0, 3))
+        tau = tau_ff.rows(0, n) if lazy else tau_ff[:n]
+        torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau
+        return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp, bvel, pp, torque), stopped
 
     def hold_reference(self, q: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """References holding ``q`` at rest for ``count`` blocks: q (count, dofs), zero velocity, gravity torques."""
@@ -320,16 +368,18 @@ class ArmController:
         tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
         return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))
 
-    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray, first_start: int | None = None
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray, first_start: int | None = None,
+                        lazy: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray | Feedforward]:
         """Swing references at the midpoints of the blocks ending at ``ends``, the swing starting at ``start_step``,
         the first block at ``first_start`` (default ``start_step``).
 
         After the swing's end the reference is :func:`~rskills.sim.blocks.follow_through` (τ = 0.1 s); the
-        feedforward is :meth:`feedforward` along it (:func:`rskills.sim.blocks.swing_reference`).
+        feedforward is :meth:`feedforward` along it (:func:`rskills.sim.blocks.swing_reference`), or with ``lazy``
+        the same as a :class:`Feedforward` that :meth:`run` evaluates as it reaches its rows (for a run that may
+        stop early: the follow-through stops at the ball's bounce, on average about half way).
         """
         q, qd, qdd = swing_reference(swing, start_step, ends, self.sim.timestep, self.sim.robot, first_start)
-        return q, qd, self.feedforward(q, qd, qdd)
+        return q, qd, Feedforward(self, q, qd, qdd) if lazy else self.feedforward(q, qd, qdd)
 
     def execute(self, swing: Trajectory, watch=None, **tolerances) -> Execution:
         """Check and execute ``swing`` from the simulator's current time; return the execution and its error.

@@ -112,15 +112,16 @@ class TrialRunner:
         logs.append(log)
         # 3. swing
         ends = block_ends(s_start, s_hit, ctl.substeps)
-        log, _ = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends), ref.watch)
+        log, _ = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends), ref.watch,  # never stops: up to t_hit
+                         record=True if keep else "joints")
         logs.append(log)
         execution = ctl.evaluate(swing, s_start, log)
-        q_hit, ball_p, ball_v = (sim.joint_positions(), sim.ball_position(), sim.ball_velocity()) if not len(ends) \
-            else (log.q[-1], log.ball_position[-1], log.ball_velocity[-1])
+        q_hit, ball_p, ball_v = sim.joint_positions(), sim.ball_position(), sim.ball_velocity()  # at t_hit
         # 4. brake, then hold, until the next bounce
         s_brake = min(s_hit + round(BRAKE_DURATION / h), s_end)
         ends = block_ends(s_hit, s_brake, ctl.substeps)
-        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends, s_hit), ref.watch, record=keep)
+        log, stopped = ctl.run(ends, *ctl.swing_reference(swing, s_start, ends, s_hit, lazy=True), ref.watch,
+                               record=keep)
         logs.append(log)
         if not stopped and s_brake < s_end:
             ends = block_ends(s_brake, s_end, idle_substeps)

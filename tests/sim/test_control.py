@@ -2,6 +2,7 @@
 
 import mujoco
 import numpy as np
+import pytest
 
 from rskills.sim import HOME, Q_MAX, Q_MIN
 from rskills.sim import test_set as throws
@@ -42,10 +43,10 @@ def test_logged_state_is_the_simulators_state(sim):
     assert log.q.shape == (len(ends), 6) and log.ball_position.shape == (len(ends), 3)
 
 
-def test_an_unrecorded_run_steps_the_same_physics_and_stops_at_the_same_block(sim):
-    """``record=False`` returns no log but the same simulator state and the same stop as a recorded run, for a held
-    reference (written once) and a moving one (written per block), with a watch that stops at the ball's first
-    contact."""
+def test_every_recording_mode_steps_the_same_physics_and_stops_at_the_same_block(sim):
+    """``record=False`` (no log) and ``record="joints"`` (the joints' log only) give the same simulator state and
+    the same stop as a recorded run, for a held reference (written once) and a moving one (written per block), with a
+    watch that stops at the ball's first contact; the joints' log equals the whole log's joints and torques."""
     p, v = throws(1)
     ctl = ArmController(sim)
     ends = np.arange(5, 1801, 5)
@@ -59,17 +60,27 @@ def test_an_unrecorded_run_steps_the_same_physics_and_stops_at_the_same_block(si
     finals = []
     for reference in (held, moving):
         runs = []
-        for record in (True, False):
+        for record in (True, False, "joints"):
             sim.reset(p[0], v[0], q=HOME)
             log, stopped = ctl.run(ends, *reference, watch, record=record)
             runs.append((log, stopped, sim.time, sim.data.qpos.copy(), sim.data.qvel.copy()))
-        (log, *recorded), (none, *unrecorded) = runs
-        assert none is None and log is not None and recorded[0]  # the ball bounced: the watch stopped both
-        assert recorded[:2] == unrecorded[:2]
-        np.testing.assert_array_equal(recorded[2], unrecorded[2])
-        np.testing.assert_array_equal(recorded[3], unrecorded[3])
+        (log, *recorded), (none, *unrecorded), (joints, *joints_only) = runs
+        assert none is None and log is not None and recorded[0]  # the ball bounced: the watch stopped all three
+        for other in (unrecorded, joints_only):
+            assert recorded[:2] == other[:2]
+            np.testing.assert_array_equal(recorded[2], other[2])
+            np.testing.assert_array_equal(recorded[3], other[3])
+        for name in ("step", "q", "qd", "torque"):
+            np.testing.assert_array_equal(getattr(joints, name), getattr(log, name))
+        assert joints.ball_position.shape == joints.paddle_position.shape == (0, 3)
         finals.append(recorded[2])
     assert not np.array_equal(*finals)  # the moving reference moved the arm
+
+
+def test_a_run_refuses_an_unknown_recording_mode(sim):
+    ctl = ArmController(sim)
+    with pytest.raises(ValueError, match="record must be"):
+        ctl.run(np.arange(5, 50, 5), *ctl.hold_reference(HOME, 9), record="ball")
 
 
 def test_follow_through_blocks_are_sampled_at_their_own_midpoints(sim):
@@ -88,3 +99,34 @@ def test_follow_through_blocks_are_sampled_at_their_own_midpoints(sim):
     expected = follow_through(q[-1], qd[-1], (mid - stop) * h, FOLLOW_THROUGH_TAU)
     np.testing.assert_allclose(q_ref, expected[0], rtol=0, atol=1e-12)
     np.testing.assert_allclose(qd_ref, expected[1], rtol=0, atol=1e-12)
+
+
+def test_a_lazy_feedforward_equals_the_whole_one_row_for_row(sim):
+    """Rows of a :class:`Feedforward` asked for in any chunks equal the same rows of the whole feedforward bit for
+    bit (the evaluated samples are the whole reference's), for a stride that divides the length and one that does
+    not, and a run with it steps the same physics as with the array."""
+    from rskills.sim.control import Feedforward
+
+    rng = np.random.default_rng(4)
+    n = 101
+    q = HOME + 0.2 * np.sin(np.linspace(0, 3, n))[:, None] * rng.uniform(0.5, 1, 6)
+    qd, qdd = np.gradient(q, axis=0) * 600, np.gradient(np.gradient(q, axis=0), axis=0) * 600**2
+    for stride in (1, 4, 5):
+        ctl = ArmController(sim, feedforward_stride=stride)
+        whole = ctl.feedforward(q, qd, qdd)
+        lazy = Feedforward(ctl, q, qd, qdd)
+        cuts = [0, 3, 4, 17, 60, 60, 99, 101]
+        parts = [lazy.rows(a, b) for a, b in zip(cuts[:-1], cuts[1:])]
+        np.testing.assert_array_equal(np.concatenate(parts), whole)
+        np.testing.assert_array_equal(Feedforward(ctl, q, qd, qdd).rows(50, 51), whole[50:51])
+    with pytest.raises(ValueError, match="outside"):
+        lazy.rows(100, 102)
+    p, v = throws(1)
+    ends = np.arange(3, 3 * n + 1, 3)
+    finals = []
+    for tau in (whole, Feedforward(ctl, q, qd, qdd)):
+        sim.reset(p[0], v[0], q=q[0])
+        log, _ = ctl.run(ends, q, qd, tau)
+        finals.append((sim.data.qpos.copy(), log.torque))
+    np.testing.assert_array_equal(finals[0][0], finals[1][0])
+    np.testing.assert_array_equal(finals[0][1], finals[1][1])

@@ -16,12 +16,14 @@ ball's centre at the policy's hitting time, predicted by the tracker's flight mo
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.figure import Figure
 
 from rskills.figures.scene import Scene, robot_from_config
-from rskills.logs import LogReader
+from rskills.logs import LogReader, Metrics
 from rskills.perception.ball_model import Table, predict_path
 from rskills.sim import world
 from rskills.sim.scripted import Kinematics
@@ -43,9 +45,12 @@ TABLE = Table(height=world.TABLE_HEIGHT,
 """The table the ball bounces on, in the world frame (the launch state's)."""
 
 
-def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
+def final_policy(reader: LogReader, config: dict | None = None) -> tuple[Policy, np.ndarray]:
     """The run's last policy (module docstring) and its output bounds (13, 2): its samples, and the λ of its last
     logged epoch (:func:`last_epoch_lam`; a λ schedule, ``experiment.lam_decay``, changes it per epoch).
+
+    ``config`` is the log's resolved config (:meth:`~rskills.logs.LogReader.config`) if the caller has it; it is
+    read from the log otherwise.
 
     Raises
     ------
@@ -53,7 +58,7 @@ def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
         If the log is not a striker run's, holds fewer samples than its demonstrations, or refitted its kernels
         (``experiment.lengthscale_every``: the fitted length-scales are not logged).
     """
-    config = reader.config()
+    config = reader.config() if config is None else config
     exp, learner = config.get("experiment", {}), config.get("learner", {})
     if exp.get("kind") != "striker":
         raise ValueError(f"{reader.path}: not a striker run (experiment.kind is {exp.get('kind')!r})")
@@ -70,7 +75,7 @@ def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
     if exp.get("prior_mean", "zero") != "zero":  # the prior's inverse kinematics
         kinematics = Kinematics(Simulator(robot=robot).model, robot)
     policy = Policy.from_config(exp, learner, bounds, kinematics, decision_time_of(exp))
-    lam = last_epoch_lam(reader)
+    lam = last_epoch_lam(config, reader.read("/epoch") if "/epoch" in reader.topics() else [])
     if lam is not None:  # a λ schedule's last λ; set before the samples, which are then factored once
         policy.set_lam(lam)
     policy.fit([s.state for s in samples[:fitted]], [s.goal for s in samples[:fitted]],
@@ -80,12 +85,11 @@ def final_policy(reader: LogReader) -> tuple[Policy, np.ndarray]:
     return policy, bounds
 
 
-def last_epoch_lam(reader: LogReader) -> float | None:
-    """CrKR's λ in the run's last logged epoch (the ``/epoch`` record's ``lam``), or None if no epoch logged it
-    (a log written before ``lam`` was logged; its λ is the config's unless it had a schedule, which such a log's
-    figure recomputes with :func:`rskills.skill.schedule.lam_at`)."""
-    config = reader.config()
-    epochs = reader.read("/epoch") if "/epoch" in reader.topics() else []
+def last_epoch_lam(config: dict, epochs: Sequence[Metrics]) -> float | None:
+    """CrKR's λ in a run's last logged epoch: the last of its ``/epoch`` records ``epochs`` (in order) if it holds
+    ``lam``; else (a log written before ``lam`` was logged) the λ schedule's last, recomputed from the run's
+    resolved ``config`` with :func:`rskills.skill.schedule.lam_at` if it had one (``experiment.lam_decay``), or
+    None (the config's ``learner.lam`` holds)."""
     if epochs and "lam" in epochs[-1].values:
         return float(epochs[-1].values["lam"])
     exp = config.get("experiment", {})
@@ -129,8 +133,9 @@ def policy_sweep(policy: Policy, bounds: np.ndarray, scene: Scene, dim: int, n: 
 
 def draw(readers: list[LogReader]) -> Figure:
     reader = readers[0]
-    policy, bounds = final_policy(reader)
-    scene = Scene.from_config(reader.config())
+    config = reader.config()
+    policy, bounds = final_policy(reader, config)
+    scene = Scene.from_config(config)
     fig, axes = plt.subplots(3, len(SWEPT), figsize=(4.2 * len(SWEPT), 7.5), sharex="col", squeeze=False)
     for col, (dim, label) in enumerate(SWEPT):
         sweep = policy_sweep(policy, bounds, scene, dim)
@@ -146,9 +151,8 @@ def draw(readers: list[LogReader]) -> Figure:
                 ax.set_ylabel(f"{axis} [m]")
         axes[-1, col].set_xlabel(label + " (others at the box's centre)")
     axes[0, 0].legend(frameon=False, fontsize=7, loc="best")
-    n = len(reader.read("/learner/sample"))
-    cfg = reader.config()
-    fig.suptitle(f"The learned policy in Cartesian space — {reader.experiment} run, λ = {cfg['learner']['lam']:g}, "
-                 f"seed {reader.seed}, final CrKR policy from {n} samples", fontsize=10)
+    fig.suptitle(f"The learned policy in Cartesian space — {reader.experiment} run, "
+                 f"λ = {config['learner']['lam']:g}, seed {reader.seed}, final CrKR policy from {policy.samples} "
+                 f"samples", fontsize=10)
     fig.tight_layout()
     return fig

@@ -65,12 +65,17 @@ def test_a_trial_video_is_an_mp4_of_the_rendered_frames(play_run, tmp_path):
     assert video.main([str(play_run.path), "--trial", "100000"]) == 2  # no such trial: an error, not a traceback
 
 
-def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run):
+def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run, monkeypatch):
     final, bounds = policy.final_policy(play_run)
     last = [r for r in play_run.trials() if r.outcome["test"] and r.outcome["epoch"] == 1]
     for record in last:
         np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)
+    assert final.samples == len(play_run.read("/learner/sample"))  # the count the figure's title gives
+    parsed = []
+    config = play_run.config
+    monkeypatch.setattr(play_run, "config", lambda: parsed.append(1) or config())
     figure = FIGURES["policy"].draw([play_run])
+    assert len(parsed) == 1  # the log's config is parsed once for the whole figure
     assert len(figure.axes) == 3 * len(policy.SWEPT)
     sweep = policy.policy_sweep(final, bounds, Scene.from_config(play_run.config()), 0, n=5)
     assert np.all(sweep["paddle_std"] >= 0) and np.all(np.diff(sweep["value"]) > 0)
@@ -173,3 +178,17 @@ def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
     last = [r for r in reader.trials() if r.outcome["test"] and r.outcome["epoch"] == 2]
     for record in last:  # the goals the last test set played (with the first epoch's λ they would differ)
         np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)
+
+
+def test_the_last_epochs_lam_is_the_logged_one_else_the_schedules_else_none():
+    from rskills.logs import Metrics
+
+    config = {"experiment": {"epochs": 4, "lam_decay": None}, "learner": {"lam": 1.0}}
+    epochs = [Metrics("/epoch", float(k), {"epoch": k, "lam": 1.0 / (k + 1)}) for k in range(3)]
+    assert policy.last_epoch_lam(config, epochs) == pytest.approx(1 / 3)  # the last logged epoch's, as logged
+    unlogged = [Metrics("/epoch", 0.0, {"epoch": 0})]  # a log from before /epoch held lam
+    assert policy.last_epoch_lam(config, unlogged) is None  # no schedule: the config's learner.lam holds
+    assert policy.last_epoch_lam(config, []) is None
+    scheduled = {"experiment": {"epochs": 4, "lam_decay": 0.1}, "learner": {"lam": 1.0}}
+    assert policy.last_epoch_lam(scheduled, unlogged) == pytest.approx(lam_at(4, 4, 1.0, 0.1))
+    assert policy.last_epoch_lam(scheduled, epochs) == pytest.approx(1 / 3)  # the logged λ wins

@@ -55,6 +55,9 @@ TIMEOUT = 480.0
 """Seconds to wait for the viewer to draw the recording (minutes for a Fig. 9 run on 2 busy cores)."""
 STABLE = 2
 """Consecutive unchanged shots that say the viewer has finished loading."""
+TIME_FIELD = (0.93, 0.983)
+"""The time field of a replay's collapsed time panel (x, y fractions of the window): a click edits it."""
+SELECTION = "TimePanelBlueprint:time_selection"
 
 
 BROWSERS = ("chromium", "chromium-browser", "google-chrome")
@@ -151,6 +154,38 @@ class _DevTools:
                 return message.get("result", {})
 
 
+def opening_time(rrd: Path) -> float | None:
+    """The middle [s] of the time panel's selection in ``rrd``'s blueprint: where a striker run's whole replay opens
+    (:attr:`rskills.logs.rerun_view.RerunView.opening_time`, its last recorded swing's hit); None without one."""
+    from rerun.chunk import RrdReader
+
+    reader = RrdReader(rrd)
+    found = None
+    for store in reader.blueprints():
+        for chunk in reader.stream(store=store):
+            batch = chunk.to_record_batch()
+            if SELECTION in batch.schema.names:
+                rows = [row for row in batch.column(SELECTION).to_pylist() if row]
+                found = rows[-1][0] if rows else found
+    return None if found is None else (found["min"] + found["max"]) / 2e9
+
+
+def _seek(tools: _DevTools, seconds: float) -> None:
+    """Type ``seconds`` into the time panel's time field (a click edits it; the replay opens paused): Rerun 0.41's
+    blueprint has no time cursor, and its viewer control does not reach the web viewer through ``--serve-web``."""
+    x, y = TIME_FIELD[0] * WINDOW[0], TIME_FIELD[1] * WINDOW[1]
+    for kind in ("mousePressed", "mouseReleased"):
+        tools.call("Input.dispatchMouseEvent", type=kind, x=x, y=y, button="left", clickCount=1)
+    time.sleep(1.0)
+    for kind in ("keyDown", "keyUp"):  # select what the field holds
+        tools.call("Input.dispatchKeyEvent", type=kind, key="a", code="KeyA", modifiers=2, windowsVirtualKeyCode=65)
+    tools.call("Input.insertText", text=f"+{seconds:.3f}s")
+    for kind in ("keyDown", "keyUp"):
+        tools.call("Input.dispatchKeyEvent", type=kind, key="Enter", code="Enter", windowsVirtualKeyCode=13,
+                   **({"text": "\r"} if kind == "keyDown" else {}))
+    tools.call("Input.dispatchMouseEvent", type="mouseMoved", x=0.25 * WINDOW[0], y=0.02 * WINDOW[1])  # no tooltip
+
+
 def _decode(png: bytes) -> np.ndarray:
     from PIL import Image
 
@@ -161,10 +196,12 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, regions=(VIEW_3D,
                settle: float = 8.0) -> bool:
     """Serve ``rrd``, load it in headless Chromium, save a screenshot to ``out`` (PNG, or JPEG by suffix).
 
-    Waits until :func:`has_content` holds in each of ``regions`` (None: anywhere) and :data:`STABLE` + 1 shots
-    ``settle`` s apart are alike (a viewer still loading changes between shots), or ``timeout`` s. Returns whether
-    the content check held.
+    Once the first of ``regions`` shows a drawing, the time cursor is moved to the recording's
+    :func:`opening_time` if it has one. Waits until :func:`has_content` holds in each of ``regions`` (None:
+    anywhere) and :data:`STABLE` + 1 shots ``settle`` s apart are alike (a viewer still loading changes between
+    shots), or ``timeout`` s. Returns whether the content check held.
     """
+    cursor = opening_time(rrd)
     rerun = rerun or str(Path(sys.executable).with_name("rerun"))
     web, grpc, debug = _free_port(), _free_port(), _free_port()
     whole = (0.0, 0.0, 1.0, 1.0)
@@ -190,6 +227,10 @@ def screenshot(rrd: Path, out: Path, rerun: str | None = None, regions=(VIEW_3D,
                 time.sleep(settle)
                 png = base64.b64decode(tools.call("Page.captureScreenshot", format="png")["data"])
                 image = _decode(png)
+                if cursor is not None and has_content(image, (regions or (whole,))[0]):
+                    _seek(tools, cursor)
+                    cursor, previous = None, None
+                    continue
                 ok = all(has_content(image, region) for region in regions or (whole,))
                 same = previous is not None and np.mean(np.abs(image.astype(int) - previous)) < 1.0
                 alike = alike + 1 if ok and same else 0

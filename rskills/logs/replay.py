@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -57,7 +58,10 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
            extra: Callable[[RerunView, LogReader], None] | None = None, trial: int | None = None) -> Path | None:
     """Send every record of a log to Rerun, with the run's blueprint.
 
-    A run with ``/trials`` gets the trial timelines (:class:`~rskills.logs.rerun_view.TrialClock`).
+    A run with ``/trials`` gets the trial timelines (:class:`~rskills.logs.rerun_view.TrialClock`). A striker run's
+    whole replay opens paused at its last recorded swing's hit (:attr:`~rskills.logs.rerun_view.RerunView.opening_time`,
+    the time panel's selection; a viewer's cursor is set there by :func:`rskills.logs.viewer.seek`), not at the end
+    of ``time``, where the unrecorded last trials (a final set) leave the joint panels empty.
 
     Parameters
     ----------
@@ -113,6 +117,10 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     finally:
         rec.flush()
         rec.disconnect()
+    if save is None and trial is None and view.opening_time is not None \
+            and not viewer.seek(address, "time", view.opening_time):
+        warnings.warn(f"the viewer at {address} did not take the time cursor: the last recorded swing is at "
+                      f"{view.opening_time:.2f} s on `time` (the time panel's selection)", RuntimeWarning, stacklevel=2)
     return save
 
 

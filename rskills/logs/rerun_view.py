@@ -260,6 +260,7 @@ class RerunView:
         self.trails: list[str] = []  # per-sample ball points, drawn with their past in the 3D view
         self.arm_executed = False  # an executed 6-DOF trajectory was seen
         self.scene_logged = False
+        self.last_hit: float | None = None  # record time [s] of the latest swing's hit logged in a trial
 
     # ----------------------------------------------------------------- timelines
     def begin_trial(self, start: float, index: int, epoch: int | None = None) -> None:
@@ -465,6 +466,9 @@ class RerunView:
     def _hit(self, base: str, traj: Trajectory, trial) -> bool:
         """Mark the planned swing's end (the hit) on every joint panel; True if the marker entities are new."""
         self._set_times(traj.time + float(traj.t[-1]), trial)
+        hit = traj.time + float(traj.t[-1])
+        if trial is not None and (self.last_hit is None or hit > self.last_hit):
+            self.last_hit = hit
         new = base not in self.hit_bases
         for name, attr, _unit in DERIVATIVES:
             values = getattr(traj, attr)
@@ -623,8 +627,27 @@ class RerunView:
         layout = rrb.Horizontal(*views, column_shares=[2, 3] if len(views) == 2 else None)
         timeline = "time" if trial is None else trial_timeline(trial)
         panels = [rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-                  rrb.TimePanel(state="collapsed", timeline=timeline)]
+                  rrb.TimePanel(state="collapsed", timeline=timeline, **self._opening(trial))]
         return rrb.Blueprint(layout, *panels)
+
+    @property
+    def opening_time(self) -> float | None:
+        """Where the whole run's replay opens on ``time`` [s]: the last recorded swing's hit (the run's last trials,
+        e.g. a final set, may be unrecorded, and at the end of ``time`` the joint panels would be empty); None for a
+        run without recorded swings in trials."""
+        return self.last_hit
+
+    def _opening(self, trial: int | None) -> dict:
+        """The time panel's selection for the whole run: the joint panels' window around :attr:`opening_time`,
+        paused. Rerun 0.41's blueprint has no time cursor, so the viewer's cursor is set by whoever drives it
+        (:func:`rskills.logs.viewer.seek`, the screenshots); the selection marks where to look, and says so in the
+        recording."""
+        if trial is not None or self.opening_time is None:
+            return {}
+        t = self.opening_time
+        selection = rrb.components.AbsoluteTimeRange(rr.TimeInt(seconds=t - SWING_WINDOW),
+                                                      rr.TimeInt(seconds=t + SWING_WINDOW))
+        return {"play_state": "paused", "time_selection": selection}
 
     def send_blueprint(self, trial: int | None = None) -> None:
         """Send the current blueprint (:meth:`blueprint`) to the recording."""

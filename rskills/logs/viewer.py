@@ -181,6 +181,19 @@ def spawn(recording, address: str = DEFAULT_ADDRESS) -> None:
     recording.connect_grpc(grpc_url(address))
 
 
+def seek(address: str, timeline: str, seconds: float) -> bool:
+    """Pause the viewer at ``address`` with its time cursor at ``seconds`` [s] on the duration ``timeline``, through
+    Rerun's viewer control (``rerun.experimental.ViewerClient``, experimental in 0.41). Returns whether the viewer
+    did so: a viewer that cannot be driven (an older one, or not a viewer) leaves its cursor where it is."""
+    from rerun.experimental import ViewerClient  # here: only a replay sent to a viewer drives one
+
+    try:
+        ViewerClient.connect(grpc_url(address)).set_time(timeline, duration=float(seconds), play_state="paused")
+    except (ConnectionError, RuntimeError, ValueError):
+        return False
+    return True
+
+
 def executable_hint() -> str:
     """How to run the viewer, for a message: the executable's path, or ``rerun`` if there is none here."""
     try:

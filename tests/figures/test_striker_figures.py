@@ -192,3 +192,69 @@ def test_the_last_epochs_lam_is_the_logged_one_else_the_schedules_else_none():
     scheduled = {"experiment": {"epochs": 4, "lam_decay": 0.1}, "learner": {"lam": 1.0}}
     assert policy.last_epoch_lam(scheduled, unlogged) == pytest.approx(lam_at(4, 4, 1.0, 0.1))
     assert policy.last_epoch_lam(scheduled, epochs) == pytest.approx(1 / 3)  # the logged λ wins
+
+
+def test_the_whole_runs_replay_opens_paused_at_the_last_recorded_swing_not_the_unrecorded_end(tmp_path,
+                                                                                                monkeypatch):
+    """The final set's trials are not recorded whole: at the end of ``time`` the joint panels would be empty."""
+    import rerun.blueprint as rrb
+    from paths import run
+    from rerun.chunk import RrdReader
+
+    from rskills.figures import shots
+    from rskills.figures.replay import replay
+    from rskills.logs import viewer
+    from rskills.logs.rerun_view import SWING_WINDOW
+
+    reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=1", "experiment.train_throws=2",
+                 "experiment.test_throws=2", "experiment.final_throws=3", "experiment.demonstrations=2",
+                 "logging.progress=false", "logging.rerun=off")
+    last = recorded_indices(reader)[-1]
+    start = next(r.time for r in reader.trials() if r.index == last)
+    (swing,) = [r for r in reader.read("/trial/planned") if abs(r.time - start) < 1e-9]
+    hit = swing.time + float(swing.t[-1])
+    assert hit < max(r.time for r in reader.trials())  # the final set's throws come after it, unrecorded
+
+    out = replay(reader.path, tmp_path / "r.rrd", camera_trials_n=0)
+    assert shots.opening_time(out) == pytest.approx(hit, abs=1e-6)
+    rrd = RrdReader(out)
+    panel = [c.to_record_batch() for store in rrd.blueprints() for c in rrd.stream(store=store)
+             if str(c.entity_path) == "/time_panel"]
+    states = [row for b in panel if "TimePanelBlueprint:play_state" in b.schema.names
+              for row in b.column("TimePanelBlueprint:play_state").to_pylist()]
+    assert states == [[rrb.components.PlayState.Paused.value]]
+    selection = [row for b in panel if shots.SELECTION in b.schema.names
+                 for row in b.column(shots.SELECTION).to_pylist()]
+    (window,) = selection[-1]
+    assert (window["max"] - window["min"]) / 1e9 == pytest.approx(2 * SWING_WINDOW)
+    assert shots.opening_time(replay(reader.path, tmp_path / "t.rrd", camera_trials_n=0, trial=last)) is None
+
+    seeks, streamed = [], tmp_path / "live.rrd"  # sent to a viewer: its cursor is set there
+    monkeypatch.setattr(viewer, "spawn", lambda rec, address: rec.save(streamed))
+    monkeypatch.setattr(viewer, "seek", lambda address, timeline, seconds: seeks.append((timeline, seconds)) or True)
+    assert replay(reader.path, None, camera_trials_n=0) is None and seeks == [("time", pytest.approx(hit))]
+    monkeypatch.setattr(viewer, "seek", lambda address, timeline, seconds: False)  # a viewer that cannot be driven
+    with pytest.warns(RuntimeWarning, match="did not take the time cursor"):
+        replay(reader.path, None, camera_trials_n=0)
+
+
+def test_seek_drives_the_viewer_through_its_control_and_says_when_it_cannot(monkeypatch):
+    from rerun.experimental import ViewerClient
+
+    from rskills.logs import viewer
+
+    calls = []
+
+    class Client:
+        def set_time(self, timeline, **kwargs):
+            calls.append((timeline, kwargs))
+
+    monkeypatch.setattr(ViewerClient, "connect", classmethod(lambda cls, url: calls.append(url) or Client()))
+    assert viewer.seek("127.0.0.1:9876", "time", 12.5)
+    assert calls == ["rerun+http://127.0.0.1:9876/proxy", ("time", {"duration": 12.5, "play_state": "paused"})]
+
+    def refused(cls, url):
+        raise ConnectionError("gRPC error (Unimplemented)")
+
+    monkeypatch.setattr(ViewerClient, "connect", classmethod(refused))
+    assert not viewer.seek("127.0.0.1:9876", "time", 12.5)

@@ -113,7 +113,7 @@ def replay(mcap_path: str | Path, save: Path | None = None, address: str = viewe
     if extra is not None:
         extra(view, log)
     try:
-        view.send_blueprint(trial)
+        view.send_blueprint(trial, opening=True)
     finally:
         rec.flush()
         rec.disconnect()

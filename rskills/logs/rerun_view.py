@@ -558,14 +558,15 @@ class RerunView:
                                    time_ranges=window, axis_x=axis)
                 for name, _attr, unit in DERIVATIVES]
 
-    def blueprint(self, trial: int | None = None) -> rrb.Blueprint:
+    def blueprint(self, trial: int | None = None, opening: bool = False) -> rrb.Blueprint:
         """Joint panels for trajectories; a 3D view if ball data were logged, beside any image stream; per-epoch
         rates on 0–1; counts, other metrics and learner samples' costs in tabs of their own. A metric logged once
         (a claim) draws no curve, so it gets no panel.
 
         With ``trial`` (one of :attr:`trial_timelines`), the viewer opens on that trial's own timeline: its swing,
         its 3D scene and its camera only, against the time since its throw; the run's panels (learning curve,
-        counts, learner), which have no data there, are left out.
+        counts, learner), which have no data there, are left out. With ``opening`` (a replay's, not the live view's,
+        which follows the run), the whole run's time panel is paused on :attr:`opening_time`'s window.
 
         Raises
         ------
@@ -627,7 +628,8 @@ class RerunView:
         layout = rrb.Horizontal(*views, column_shares=[2, 3] if len(views) == 2 else None)
         timeline = "time" if trial is None else trial_timeline(trial)
         panels = [rrb.BlueprintPanel(state="collapsed"), rrb.SelectionPanel(state="collapsed"),
-                  rrb.TimePanel(state="collapsed", timeline=timeline, **self._opening(trial))]
+                  rrb.TimePanel(state="collapsed", timeline=timeline,
+                                **(self._opening() if opening and trial is None else {}))]
         return rrb.Blueprint(layout, *panels)
 
     @property
@@ -637,18 +639,18 @@ class RerunView:
         run without recorded swings in trials."""
         return self.last_hit
 
-    def _opening(self, trial: int | None) -> dict:
+    def _opening(self) -> dict:
         """The time panel's selection for the whole run: the joint panels' window around :attr:`opening_time`,
         paused. Rerun 0.41's blueprint has no time cursor, so the viewer's cursor is set by whoever drives it
         (:func:`rskills.logs.viewer.seek`, the screenshots); the selection marks where to look, and says so in the
         recording."""
-        if trial is not None or self.opening_time is None:
+        if self.opening_time is None:
             return {}
         t = self.opening_time
         selection = rrb.components.AbsoluteTimeRange(rr.TimeInt(seconds=t - SWING_WINDOW),
                                                       rr.TimeInt(seconds=t + SWING_WINDOW))
         return {"play_state": "paused", "time_selection": selection}
 
-    def send_blueprint(self, trial: int | None = None) -> None:
+    def send_blueprint(self, trial: int | None = None, opening: bool = False) -> None:
         """Send the current blueprint (:meth:`blueprint`) to the recording."""
-        self.recording.send_blueprint(self.blueprint(trial))
+        self.recording.send_blueprint(self.blueprint(trial, opening))

@@ -162,6 +162,9 @@ def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkey
     assert set(own_timelines(chunks, "/camera/mujoco")) == recorded  # each recorded trial's camera, live
     assert len(recorded) > 1 and len(made) == 1 and closed == made
     assert set(own_timelines(chunks, "/trajectories/trial/planned/hit/angle")) == recorded
+    from rskills.figures.shots import opening_time
+
+    assert opening_time(streamed) is None  # the live view follows the run: no paused opening
 
 
 def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):

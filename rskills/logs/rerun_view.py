@@ -465,8 +465,8 @@ class RerunView:
 
     def _hit(self, base: str, traj: Trajectory, trial) -> bool:
         """Mark the planned swing's end (the hit) on every joint panel; True if the marker entities are new."""
-        self._set_times(traj.time + float(traj.t[-1]), trial)
         hit = traj.time + float(traj.t[-1])
+        self._set_times(hit, trial)
         if trial is not None and (self.last_hit is None or hit > self.last_hit):
             self.last_hit = hit
         new = base not in self.hit_bases

@@ -65,12 +65,17 @@ def test_a_trial_video_is_an_mp4_of_the_rendered_frames(play_run, tmp_path):
     assert video.main([str(play_run.path), "--trial", "100000"]) == 2  # no such trial: an error, not a traceback
 
 
-def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run):
+def test_the_rebuilt_policy_is_the_one_the_last_test_set_played(play_run, monkeypatch):
     final, bounds = policy.final_policy(play_run)
     last = [r for r in play_run.trials() if r.outcome["test"] and r.outcome["epoch"] == 1]
     for record in last:
         np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)
+    assert final.samples == len(play_run.read("/learner/sample"))  # the count the figure's title gives
+    parsed = []
+    config = play_run.config
+    monkeypatch.setattr(play_run, "config", lambda: parsed.append(1) or config())
     figure = FIGURES["policy"].draw([play_run])
+    assert len(parsed) == 1  # the log's config is parsed once for the whole figure
     assert len(figure.axes) == 3 * len(policy.SWEPT)
     sweep = policy.policy_sweep(final, bounds, Scene.from_config(play_run.config()), 0, n=5)
     assert np.all(sweep["paddle_std"] >= 0) and np.all(np.diff(sweep["value"]) > 0)
@@ -157,6 +162,9 @@ def test_the_live_view_has_the_replays_timelines_arm_and_camera(tmp_path, monkey
     assert set(own_timelines(chunks, "/camera/mujoco")) == recorded  # each recorded trial's camera, live
     assert len(recorded) > 1 and len(made) == 1 and closed == made
     assert set(own_timelines(chunks, "/trajectories/trial/planned/hit/angle")) == recorded
+    from rskills.figures.shots import opening_time
+
+    assert opening_time(streamed) is None  # the live view follows the run: no paused opening
 
 
 def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
@@ -173,3 +181,83 @@ def test_the_rebuilt_policy_of_a_lam_schedule_has_the_last_epochs_lam(tmp_path):
     last = [r for r in reader.trials() if r.outcome["test"] and r.outcome["epoch"] == 2]
     for record in last:  # the goals the last test set played (with the first epoch's λ they would differ)
         np.testing.assert_allclose(final.act(record.outcome["state"]), record.outcome["goal"], rtol=0, atol=1e-9)
+
+
+def test_the_last_epochs_lam_is_the_logged_one_else_the_schedules_else_none():
+    from rskills.logs import Metrics
+
+    config = {"experiment": {"epochs": 4, "lam_decay": None}, "learner": {"lam": 1.0}}
+    epochs = [Metrics("/epoch", float(k), {"epoch": k, "lam": 1.0 / (k + 1)}) for k in range(3)]
+    assert policy.last_epoch_lam(config, epochs) == pytest.approx(1 / 3)  # the last logged epoch's, as logged
+    unlogged = [Metrics("/epoch", 0.0, {"epoch": 0})]  # a log from before /epoch held lam
+    assert policy.last_epoch_lam(config, unlogged) is None  # no schedule: the config's learner.lam holds
+    assert policy.last_epoch_lam(config, []) is None
+    scheduled = {"experiment": {"epochs": 4, "lam_decay": 0.1}, "learner": {"lam": 1.0}}
+    assert policy.last_epoch_lam(scheduled, unlogged) == pytest.approx(lam_at(4, 4, 1.0, 0.1))
+    assert policy.last_epoch_lam(scheduled, epochs) == pytest.approx(1 / 3)  # the logged λ wins
+
+
+def test_the_whole_runs_replay_opens_paused_at_the_last_recorded_swing_not_the_unrecorded_end(tmp_path,
+                                                                                                monkeypatch):
+    """The final set's trials are not recorded whole: at the end of ``time`` the joint panels would be empty."""
+    import rerun.blueprint as rrb
+    from paths import run
+    from rerun.chunk import RrdReader
+
+    from rskills.figures import shots
+    from rskills.figures.replay import replay
+    from rskills.logs import viewer
+    from rskills.logs.rerun_view import SWING_WINDOW
+
+    reader = run(tmp_path / "run", "experiment=play", "experiment.epochs=1", "experiment.train_throws=2",
+                 "experiment.test_throws=2", "experiment.final_throws=3", "experiment.demonstrations=2",
+                 "logging.progress=false", "logging.rerun=off")
+    last = recorded_indices(reader)[-1]
+    start = next(r.time for r in reader.trials() if r.index == last)
+    (swing,) = [r for r in reader.read("/trial/planned") if abs(r.time - start) < 1e-9]
+    hit = swing.time + float(swing.t[-1])
+    assert hit < max(r.time for r in reader.trials())  # the final set's throws come after it, unrecorded
+
+    out = replay(reader.path, tmp_path / "r.rrd", camera_trials_n=0)
+    assert shots.opening_time(out) == pytest.approx(hit, abs=1e-6)
+    rrd = RrdReader(out)
+    panel = [c.to_record_batch() for store in rrd.blueprints() for c in rrd.stream(store=store)
+             if str(c.entity_path) == "/time_panel"]
+    states = [row for b in panel if "TimePanelBlueprint:play_state" in b.schema.names
+              for row in b.column("TimePanelBlueprint:play_state").to_pylist()]
+    assert states == [[rrb.components.PlayState.Paused.value]]
+    selection = [row for b in panel if shots.SELECTION in b.schema.names
+                 for row in b.column(shots.SELECTION).to_pylist()]
+    (window,) = selection[-1]
+    assert (window["max"] - window["min"]) / 1e9 == pytest.approx(2 * SWING_WINDOW)
+    assert shots.opening_time(replay(reader.path, tmp_path / "t.rrd", camera_trials_n=0, trial=last)) is None
+
+    seeks, streamed = [], tmp_path / "live.rrd"  # sent to a viewer: its cursor is set there
+    monkeypatch.setattr(viewer, "spawn", lambda rec, address: rec.save(streamed))
+    monkeypatch.setattr(viewer, "seek", lambda address, timeline, seconds: seeks.append((timeline, seconds)) or True)
+    assert replay(reader.path, None, camera_trials_n=0) is None and seeks == [("time", pytest.approx(hit))]
+    monkeypatch.setattr(viewer, "seek", lambda address, timeline, seconds: False)  # a viewer that cannot be driven
+    with pytest.warns(RuntimeWarning, match="did not take the time cursor"):
+        replay(reader.path, None, camera_trials_n=0)
+
+
+def test_seek_drives_the_viewer_through_its_control_and_says_when_it_cannot(monkeypatch):
+    from rerun.experimental import ViewerClient
+
+    from rskills.logs import viewer
+
+    calls = []
+
+    class Client:
+        def set_time(self, timeline, **kwargs):
+            calls.append((timeline, kwargs))
+
+    monkeypatch.setattr(ViewerClient, "connect", classmethod(lambda cls, url: calls.append(url) or Client()))
+    assert viewer.seek("127.0.0.1:9876", "time", 12.5)
+    assert calls == ["rerun+http://127.0.0.1:9876/proxy", ("time", {"duration": 12.5, "play_state": "paused"})]
+
+    def refused(cls, url):
+        raise ConnectionError("gRPC error (Unimplemented)")
+
+    monkeypatch.setattr(ViewerClient, "connect", classmethod(refused))
+    assert not viewer.seek("127.0.0.1:9876", "time", 12.5)

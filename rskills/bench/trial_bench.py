@@ -38,7 +38,7 @@ from mujoco import rollout
 
 from rskills.logs.recorder import Recorder
 from rskills.sim.collision import CollisionChecker
-from rskills.sim.control import ArmController
+from rskills.sim.control import ArmController, Feedforward
 from rskills.sim.referee import Referee
 from rskills.sim.simulator import Simulator
 from rskills.sim.trial import TrialRunner
@@ -55,7 +55,7 @@ FULL_PHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 CATEGORIES = {
     "stepping": [(ArmController, "run")],
     "control": [(ArmController, "swing_reference"), (ArmController, "hold_reference"), (ArmController, "evaluate"),
-                (TrialRunner, "__call__"), (Striker, "play")],
+                (Feedforward, "rows"), (TrialRunner, "__call__"), (Striker, "play")],
     "collision_check": [(CollisionChecker, "check")],
     "referee": [(Referee, "watch"), (Referee, "outcome")],
     "logging": [(TrialRunner, "_record"), (Recorder, "trial"), (Recorder, "learner_sample"),
@@ -69,9 +69,9 @@ CATEGORIES = {
 """Breakdown categories and what each times (exclusive times: a nested call is its own category's). Each is called
 a few times per trial, so that the clock readings cost little. ``stepping`` is the controller's loop around
 ``mj_step``: the floor's engine time (``physics``) plus the Python around it (``stepping_python``). ``control`` is
-the references and feedforward, the tracking error, the trial's set-up; ``state_flight`` the ball's flight up to the
-decision (EKF state only, its physics included), ``state_source`` the motion capture and the EKF; ``loop`` the
-learning loop's own per trial."""
+the references and feedforward (also a lazy feedforward's rows, evaluated inside the block loop), the tracking
+error, the trial's set-up; ``state_flight`` the ball's flight up to the decision (EKF state only, its physics
+included), ``state_source`` the motion capture and the EKF; ``loop`` the learning loop's own per trial."""
 SIMULATION = ("stepping", "control", "collision_check", "referee", "logging")
 """The categories inside :meth:`Striker.play`, a trial's simulation (its records are ``logging``)."""
 

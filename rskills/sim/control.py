@@ -269,8 +269,8 @@ class ArmController:
             ``tau_ff`` may be a :class:`Feedforward`, evaluated :data:`FEEDFORWARD_CHUNK` blocks at a time as the run
             reaches them.
         watch : callable, optional
-            ``watch(data, step) -> bool`` called after a block when MuJoCo reports contacts (and after the first
-            block without them again); True stops the run.
+            ``watch(data, step) -> bool`` called after the run's first block and after every block when MuJoCo
+            reports contacts (and after the first block without them again); True stops the run.
         record : bool or "joints"
             What to sample at the blocks' ends: True the whole log; ``"joints"`` the arm's joints only (the log's
             ``step``, ``q``, ``qd`` and ``torque``; its ball and paddle arrays empty, (0, 3): what a swing's tracking
@@ -325,7 +325,8 @@ class ArmController:
             qs, qds = np.empty((k_total + 1, self.dofs)), np.empty((k_total + 1, self.dofs))
             qpos, qvel = d.qpos[self._qsl], d.qvel[self._vsl]
             qs[0], qds[0] = qpos, qvel
-        stopped = had_contacts = False
+        # the watch also looks after the first block: contacts seen at the previous run's end may have ended since
+        stopped, had_contacts = False, True
         k = 0
         for k in range(k_total):
             if not held:

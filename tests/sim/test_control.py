@@ -130,3 +130,39 @@ def test_a_lazy_feedforward_equals_the_whole_one_row_for_row(sim):
         finals.append((sim.data.qpos.copy(), log.torque))
     np.testing.assert_array_equal(finals[0][0], finals[1][0])
     np.testing.assert_array_equal(finals[0][1], finals[1][1])
+
+
+def test_a_watcher_sees_contacts_end_between_two_runs(sim):
+    """A ball bouncing twice on the table, its blocks split into two runs right after the first contact's last
+    block: the referee counts the second contact as the bounce after the hit, as it does in one unsplit run (a watch
+    called only on contacts would not see the first contact end between the runs, and would miss the second)."""
+    from rskills.sim.referee import Referee
+    from rskills.sim.world import BALL_RADIUS, TABLE_HEIGHT
+
+    ctl, referee = ArmController(sim), Referee(sim.model, sim.robot)
+    ends = np.arange(5, 1801, 5)
+    reference = ctl.hold_reference(HOME, len(ends))
+    drop = np.array([-0.4, -1.6, TABLE_HEIGHT + BALL_RADIUS + 0.08])
+    seen = []
+
+    def table_blocks(data, step):
+        ball = referee._ball
+        if any(ball in pair and set(pair) - {ball} <= set(referee._surfaces) for pair in
+               zip(data.contact.geom1[:data.ncon].tolist(), data.contact.geom2[:data.ncon].tolist())):
+            seen.append(step)
+        return False
+
+    sim.reset(drop, np.zeros(3), q=HOME)
+    ctl.run(ends, *reference, table_blocks, record=False)
+    first_end = next(s for s, t in zip(seen, seen[1:]) if t - s > 5)  # the first contact's last block
+    second = seen[seen.index(first_end) + 1]
+    split = int(np.searchsorted(ends, first_end)) + 1  # run 1: blocks up to and with first_end
+    for runs in ((slice(None),), (slice(None, split), slice(split, None))):
+        sim.reset(drop, np.zeros(3), q=HOME)
+        referee.start(hit_step=first_end)
+        for part in runs:
+            _, stopped = ctl.run(ends[part], *(x[part] for x in reference), referee.watch, record=False)
+            if stopped:
+                break
+        assert referee.bounce is not None and referee.bounce[0].startswith("table"), runs
+        assert referee.bounce[1] == pytest.approx(second * sim.timestep), runs

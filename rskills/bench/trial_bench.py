@@ -15,7 +15,8 @@ position between the trial and its replay is reported as a check.
 Times are process (CPU) times, so that the ratio holds on a loaded machine. The floor is interleaved with the loop
 trial by trial: right after each trial's simulation its replay runs on the trial's own model and data (timed on its
 own, outside the trial's time), so that both see the host at the same moment (a shared host's speed moves by 2x
-within seconds: whole runs alternated round by round gave ratios from 1.05 to 1.43 in one quiet hour, session 7);
+between rounds seconds apart: whole runs alternated round by round gave 1.05 and 1.43 for the two state sources in
+one run at load < 1, session 7);
 a trial after a replay took as long as one after none (14.76 against 14.75 ms, 75 trials each). Each timed trial's
 outcome is checked against the capture run's. Over ``rounds`` runs the ratio is of the medians. The breakdown of a
 trial (exclusive times per category, see :data:`CATEGORIES`) comes from the same runs: each function timed is called

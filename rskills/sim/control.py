@@ -23,6 +23,7 @@ from __future__ import annotations
 import copy
 from dataclasses import dataclass
 from functools import partial
+from typing import Literal
 
 import mujoco
 import numpy as np
@@ -257,7 +258,7 @@ class ArmController:
     # ------------------------------------------------------------------------------------- execution
 
     def run(self, ends: np.ndarray, q_ref: np.ndarray, qd_ref: np.ndarray, tau_ff: np.ndarray | Feedforward,
-            watch=None, record: bool | str = True) -> tuple[BlockLog | None, bool]:
+            watch=None, record: bool | Literal["joints"] = True) -> tuple[BlockLog | None, bool]:
         """Run control blocks ending at global steps ``ends`` (K,) with per-block references (K, dofs).
 
         Parameters

@@ -242,10 +242,9 @@ def _signature(outcome) -> tuple[str, str]:
 
 @contextmanager
 def _folded_actuators(model: mujoco.MjModel):
-    """``model``'s actuators take the folded control (as :func:`_floor_model`'s) until the block ends."""
+    """``model``'s actuators take the folded control (:func:`_fold`) until the block ends."""
     bias, limited = model.actuator_biasprm[:, 0].copy(), model.actuator_ctrllimited.copy()
-    model.actuator_biasprm[:, 0] = 0.0
-    model.actuator_ctrllimited[:] = 0
+    _fold(model)
     try:
         yield
     finally:
@@ -254,12 +253,17 @@ def _folded_actuators(model: mujoco.MjModel):
 
 
 def _floor_model(model: mujoco.MjModel) -> mujoco.MjModel:
-    """A copy of ``model`` whose actuators take the folded control: ``biasprm₀`` zero, no control clamping (the
-    folded control may leave the references' range; the force is still clamped to the effort limits)."""
+    """A copy of ``model`` whose actuators take the folded control (:func:`_fold`)."""
     floor = copy.copy(model)
-    floor.actuator_biasprm[:, 0] = 0.0
-    floor.actuator_ctrllimited[:] = 0
+    _fold(floor)
     return floor
+
+
+def _fold(model: mujoco.MjModel) -> None:
+    """Make ``model``'s actuators take the folded control, in place: ``biasprm₀`` zero, no control clamping (the
+    folded control may leave the references' range; the force is still clamped to the effort limits)."""
+    model.actuator_biasprm[:, 0] = 0.0
+    model.actuator_ctrllimited[:] = 0
 
 
 def _config(state_source: str, train_throws: int, test_throws: int, seed: int):

@@ -139,10 +139,6 @@ class _PackedCholesky:
         self.n += 1
         self._release()
 
-    def delete(self, i: int) -> None:
-        """Remove row and column i of ``A = L Lᵀ`` and refactor in O(n²) (:func:`_delete`)."""
-        _delete([self], i)
-
 
 def _base(array: np.ndarray) -> np.ndarray:
     """The 1-D memory a view was made from (the array itself if it owns its memory)."""

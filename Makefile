@@ -41,10 +41,13 @@ RERUN_ADDR ?= 127.0.0.1:9876
 
 venv: $(DEV)
 
-$(DEV): pyproject.toml
+# The controller's compiled block loop is built against the installed mujoco (without a C++ compiler the build says
+# so and the controller runs its Python loop: the same physics, slower).
+$(DEV): pyproject.toml rskills/sim/native/block_loop.cc
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[dev]'
+	$(PY) -m rskills.sim.native.build
 	touch $@
 
 $(BENCH): $(DEV)

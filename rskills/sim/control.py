@@ -29,7 +29,7 @@ import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
-from rskills.sim import world
+from rskills.sim import native, world
 from rskills.sim.blocks import block_ends, swing_position_at, swing_reference
 from rskills.sim.simulator import Simulator, as_slice
 from rskills.sim.swing_check import SwingRefused, check_swing
@@ -197,10 +197,13 @@ class ArmController:
         Physics steps per control block; divides :data:`world.STEPS_PER_FRAME`.
     feedforward_stride : int
         Blocks between inverse-dynamics evaluations.
+    native : bool
+        Step the blocks through :mod:`rskills.sim.native`'s compiled loop when it is built (the same physics as the
+        Python loop, which runs otherwise).
     """
 
     def __init__(self, sim: Simulator, kp=KP, kd=KD, substeps: int = SUBSTEPS,
-                 feedforward_stride: int = FEEDFORWARD_STRIDE):
+                 feedforward_stride: int = FEEDFORWARD_STRIDE, native: bool = True):
         if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1 \
                 or world.STEPS_PER_FRAME % substeps:
             raise ValueError(f"substeps must be a positive divisor of {world.STEPS_PER_FRAME}, got {substeps!r}")
@@ -215,6 +218,7 @@ class ArmController:
         self.sim = sim
         self.substeps = substeps
         self.feedforward_stride = feedforward_stride
+        self.native = native
         m, ix = sim.model, sim.index
         self._qadr, self._vadr, self._act = ix.qadr, ix.vadr, ix.act
         self._effort = sim.robot.effort
@@ -306,51 +310,30 @@ class ArmController:
         steps = np.diff(np.concatenate([[round(d.time / m.opt.timestep)], ends])).tolist()
         if min(steps) < 1:
             raise ValueError("block ends must be after the simulator's current step and increasing")
-        # views bound once (slices where the addresses are contiguous): the loop is the hot path
-        bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
-        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
-        advance = partial(mujoco.mj_step, m, d) if type(sim).advance is _PLAIN_ADVANCE else sim.advance
-        contacts = watch is not None
         # a held reference (every block's the same, e.g. :meth:`hold_reference`) is written once
         held = not lazy and bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
-        if held:
-            bias_col[:] = bias[0]
-            ctrl[:] = q_ref[0]
         full, joints = record is True, record == "joints"
+        states = pp = qs = qds = None
         if full:  # one mj_getState per block (qpos and qvel together) is cheaper than copying four slices
-            states = np.empty((k_total + 1, m.nq + m.nv))
-            pp, paddle_p = np.empty((k_total, 3)), d.site_xpos[self._paddle_site]
-            spec, get = _STATE_QPOS_QVEL, mujoco.mj_getState
-            get(m, d, states[0], spec)
+            states, pp = np.empty((k_total + 1, m.nq + m.nv)), np.empty((k_total, 3))
+            mujoco.mj_getState(m, d, states[0], _STATE_QPOS_QVEL)
         elif joints:  # two slices are cheaper than the whole state
             qs, qds = np.empty((k_total + 1, self.dofs)), np.empty((k_total + 1, self.dofs))
-            qpos, qvel = d.qpos[self._qsl], d.qvel[self._vsl]
-            qs[0], qds[0] = qpos, qvel
-        # the watch also looks after the first block: contacts seen at the previous run's end may have ended since
-        stopped, had_contacts = False, True
-        k = 0
-        for k in range(k_total):
-            if not held:
-                if k == filled:  # a lazy feedforward's next chunk
-                    filled = min(k + FEEDFORWARD_CHUNK, k_total)
-                    bias[k:filled] = tau_ff.rows(k, filled) + self.kd * qd_ref[k:filled]
-                bias_col[:] = bias[k]
-                ctrl[:] = q_ref[k]
-            advance(steps[k])
-            if full:
-                get(m, d, states[k + 1], spec)
-                pp[k] = paddle_p
-            elif joints:
-                qs[k + 1] = qpos
-                qds[k + 1] = qvel
-            if contacts and (d.ncon or had_contacts):  # also once after contacts end
-                had_contacts = bool(d.ncon)
-                if watch(d, int(ends[k])):
-                    stopped = True
-                    break
+            qs[0], qds[0] = d.qpos[self._qsl], d.qvel[self._vsl]
+        blocks = self._block_runner(steps, bias, np.ascontiguousarray(q_ref, dtype=float), held, watch is not None,
+                                    states, pp, qs, qds)
+        stopped, k, n = False, 0, 0
+        while k < k_total:
+            if lazy and k == filled:  # a lazy feedforward's next chunk
+                filled = min(k + FEEDFORWARD_CHUNK, k_total)
+                bias[k:filled] = tau_ff.rows(k, filled) + self.kd * qd_ref[k:filled]
+            n, watch_due = blocks(k, filled)
+            if watch_due and watch(d, int(ends[n - 1])):
+                stopped = True
+                break
+            k = n
         if record is False:
             return None, stopped
-        n = k + 1
         if full:
             qpos_all, qvel_all = states[:n + 1, :m.nq], states[:n + 1, m.nq:]
             qs, qds = qpos_all[:, self._qsl], qvel_all[:, self._vsl]
@@ -363,6 +346,50 @@ class ArmController:
         tau = tau_ff.rows(0, n) if lazy else tau_ff[:n]
         torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau
         return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp, bvel, pp, torque), stopped
+
+    def _block_runner(self, steps: list[int], bias: np.ndarray, q_ref: np.ndarray, held: bool, watch: bool,
+                      states: np.ndarray | None, paddle: np.ndarray | None, qs: np.ndarray | None,
+                      qds: np.ndarray | None):
+        """``blocks(start, stop) -> (next, watch_due)``, running blocks ``[start, stop)`` of one :meth:`run` (see
+        :class:`rskills.sim.native.BlockRunner` for the arguments): the native loop when it is built and the
+        simulator steps MuJoCo itself, else the same loop in Python (``held``: the references are written once)."""
+        sim, m, d = self.sim, self.sim.model, self.sim.data
+        plain = type(sim).advance is _PLAIN_ADVANCE
+        lib = native.library() if self.native and plain else None
+        if lib is not None:
+            return native.BlockRunner(lib, m, d, np.asarray(steps), bias, q_ref, self._asl.start, watch, states,
+                                      _STATE_QPOS_QVEL, paddle, self._paddle_site, qs, qds, self._qsl.start,
+                                      self._vsl.start)
+        # views bound once (slices where the addresses are contiguous): the loop is the hot path
+        bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
+        # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance
+        advance = partial(mujoco.mj_step, m, d) if plain else sim.advance
+        full, joints = states is not None, qs is not None
+        get, spec, paddle_p = mujoco.mj_getState, _STATE_QPOS_QVEL, d.site_xpos[self._paddle_site]
+        qpos, qvel = d.qpos[self._qsl], d.qvel[self._vsl]
+        if held:
+            bias_col[:] = bias[0]
+            ctrl[:] = q_ref[0]
+        had_contacts = [True]  # the watch also looks after the first block: contacts seen at the previous run's
+        # end may have ended since
+
+        def blocks(start: int, stop: int) -> tuple[int, bool]:
+            for k in range(start, stop):
+                if not held:
+                    bias_col[:] = bias[k]
+                    ctrl[:] = q_ref[k]
+                advance(steps[k])
+                if full:
+                    get(m, d, states[k + 1], spec)
+                    paddle[k] = paddle_p
+                elif joints:
+                    qs[k + 1] = qpos
+                    qds[k + 1] = qvel
+                if watch and (d.ncon or had_contacts[0]):  # also once after contacts end
+                    had_contacts[0] = bool(d.ncon)
+                    return k + 1, True
+            return stop, False
+        return blocks
 
     def hold_reference(self, q: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """References holding ``q`` at rest for ``count`` blocks: q (count, dofs), zero velocity, gravity torques."""

@@ -1,0 +1,100 @@
+"""The controller's block loop compiled against MuJoCo (``block_loop.cc``), loaded with ctypes.
+
+:class:`rskills.sim.control.ArmController` steps its control blocks through :func:`run_blocks` when the library is
+built for the installed mujoco (``make venv`` builds it: :mod:`rskills.sim.native.build`), else through its own
+Python loop: the same writes and ``mj_step`` calls, so the same physics bit for bit (a test holds the two equal).
+Set ``RSKILLS_NATIVE=0`` to use the Python loop although the library is built.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import os
+from pathlib import Path
+
+import mujoco
+import numpy as np
+
+SOURCE = Path(__file__).with_name("block_loop.cc")
+"""The C++ source."""
+
+_INT_P = ctypes.POINTER(ctypes.c_int)
+_ARGTYPES = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p,
+             ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, _INT_P, _INT_P,
+             ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p,
+             ctypes.c_int, ctypes.c_int, ctypes.c_int]
+
+
+def library_path() -> Path:
+    """Where the library built for the installed mujoco lies (the version in its name)."""
+    return SOURCE.with_name(f"_block_loop-mujoco{mujoco.__version__}.so")
+
+
+@functools.cache
+def library() -> ctypes.CDLL | None:
+    """The loaded library, or None: not built for this mujoco, disabled by ``RSKILLS_NATIVE=0``, or built against
+    other MuJoCo headers than the loaded ``libmujoco`` (its structs' layout would differ)."""
+    path = library_path()
+    if os.environ.get("RSKILLS_NATIVE", "1") == "0" or not path.exists():
+        return None
+    lib = ctypes.CDLL(str(path))
+    if lib.rskills_header_version() != mujoco.mj_version():
+        return None
+    lib.rskills_run_blocks.argtypes = _ARGTYPES
+    lib.rskills_run_blocks.restype = ctypes.c_int
+    return lib
+
+
+def _address(array: np.ndarray | None) -> int | None:
+    return None if array is None else array.ctypes.data
+
+
+class BlockRunner:
+    """One run's blocks stepped by the library (see ``block_loop.cc`` for what a call does).
+
+    Parameters
+    ----------
+    model, data : MjModel, MjData
+    steps : (K,) int array
+        Physics steps per block.
+    bias, ref : (K, nu) float arrays, C-contiguous
+        Per block, the arm actuators' ``biasprm[:, 0]`` and ``ctrl``.
+    act0 : int
+        The first arm actuator (the arm's actuators are contiguous).
+    watch : bool
+        Whether to return to the caller when a block's contacts call for the watch.
+    states : (K + 1, nstate) float array, optional
+        ``mj_getState(state_spec)`` at each block's end, into row k + 1; with ``paddle`` (K, 3), the paddle site's
+        position (row k).
+    qs, qds : (K + 1, dofs) float arrays, optional
+        Without ``states``: the arm's qpos from ``qadr`` and qvel from ``vadr`` into row k + 1.
+    """
+
+    def __init__(self, lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjData, steps: np.ndarray,
+                 bias: np.ndarray, ref: np.ndarray, act0: int, watch: bool, states: np.ndarray | None = None,
+                 state_spec: int = 0, paddle: np.ndarray | None = None, paddle_site: int = 0,
+                 qs: np.ndarray | None = None, qds: np.ndarray | None = None, qadr: int = 0, vadr: int = 0) -> None:
+        for name, a in (("bias", bias), ("ref", ref), ("states", states), ("paddle", paddle), ("qs", qs),
+                        ("qds", qds)):
+            if a is not None and (a.dtype != np.float64 or not a.flags.c_contiguous):
+                raise ValueError(f"{name} must be a C-contiguous float64 array")
+        if bias.shape != ref.shape or bias.ndim != 2 or len(bias) != len(steps):
+            raise ValueError(f"bias {bias.shape} and ref {ref.shape} must be (len(steps) = {len(steps)}, nu)")
+        self._steps = np.ascontiguousarray(steps, dtype=np.intc)
+        self._keep = (bias, ref, states, paddle, qs, qds)  # alive while the library writes into them
+        self.had_contacts, self._due = ctypes.c_int(1), ctypes.c_int(0)
+        nu = bias.shape[1]
+        dofs = 0 if qs is None else qs.shape[1]
+        self._call = functools.partial(lib.rskills_run_blocks, model._address, data._address)
+        self._tail = (self._steps.ctypes.data, bias.ctypes.data, ref.ctypes.data, nu, act0, nu, int(watch),
+                      ctypes.byref(self.had_contacts), ctypes.byref(self._due), _address(states), state_spec,
+                      _address(paddle), paddle_site, _address(qs), _address(qds), qadr, vadr, dofs)
+
+    def __call__(self, start: int, stop: int) -> tuple[int, bool]:
+        """Run blocks ``[start, stop)``; return the index after the last block run and whether the watch is due
+        after it. Raises RuntimeError if MuJoCo raised an error inside."""
+        k = self._call(start, stop, *self._tail)
+        if k < 0:
+            raise RuntimeError(f"MuJoCo raised an error in the native block loop (blocks {start} to {stop})")
+        return k, bool(self._due.value)

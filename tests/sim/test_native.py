@@ -1,0 +1,86 @@
+"""The controller's compiled block loop (rskills.sim.native) against its Python loop."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from rskills.sim import HOME, native
+from rskills.sim import test_set as throws
+from rskills.sim.blocks import block_ends
+from rskills.sim.control import ArmController, Feedforward
+
+built = pytest.mark.skipif(native.library() is None, reason="the native block loop is not built (no C++ compiler)")
+
+
+def test_the_library_is_built_where_a_compiler_is():
+    """``make venv`` builds it wherever a C++ compiler is (a failed build would silently cost speed)."""
+    if shutil.which("c++") is None:
+        pytest.skip("no C++ compiler here")
+    assert native.library() is not None, f"not built: {native.library_path()} (python -m rskills.sim.native.build)"
+
+
+def _runs(sim, native_loop: bool):
+    """A hold, then a moving reference with a lazy feedforward, the watch stopping in the first block after the
+    ball's bounce (called there because the block before had contacts), in each recording mode: per mode the logs,
+    whether it stopped, the simulator's final time and state, and the blocks with contacts."""
+    p, v = throws(2)
+    ctl = ArmController(sim, native=native_loop)
+    out = []
+    for record in (True, False, "joints"):
+        sim.reset(p[1], v[1], q=HOME)
+        contacts = []
+
+        def watch(data, step, contacts=contacts):
+            if data.ncon:
+                contacts.append(step)
+                return False
+            return bool(contacts)
+
+        hold_ends = block_ends(0, 90, ctl.substeps)
+        held, _ = ctl.run(hold_ends, *ctl.hold_reference(HOME, len(hold_ends)), watch, record=record)
+        ends = block_ends(90, 1800, ctl.substeps)
+        t = np.linspace(0.0, 1.0, len(ends))[:, None]
+        q = HOME + 0.3 * np.sin(3 * t) * np.array([1.0, -0.5, 0.5, 1.0, 1.0, 1.0])
+        qd = np.gradient(q, axis=0) * 600.0
+        qdd = np.gradient(qd, axis=0) * 600.0
+        log, stopped = ctl.run(ends, q, qd, Feedforward(ctl, q, qd, qdd), watch, record=record)
+        out.append((held, log, stopped, sim.time, sim.data.qpos.copy(), sim.data.qvel.copy(), contacts))
+    return out
+
+
+@built
+def test_the_native_and_the_python_loops_step_the_same_physics_bit_for_bit(sim):
+    """Same logs, same stops, same final states and the same watch calls in every recording mode."""
+    for ours, python in zip(_runs(sim, True), _runs(sim, False)):
+        for a, b in zip(ours[:2], python[:2]):
+            assert (a is None) == (b is None)
+            if a is not None:
+                for name in ("step", "q", "qd", "ball_position", "ball_velocity", "paddle_position", "torque"):
+                    np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+        assert ours[2] == python[2] and ours[3] == python[3] and ours[6] == python[6]
+        np.testing.assert_array_equal(ours[4], python[4])
+        np.testing.assert_array_equal(ours[5], python[5])
+    assert ours[2] and ours[3] < 1.0 and len(ours[6]) > 1  # the watch stopped the runs, after contacts
+
+
+def test_the_native_loop_can_be_switched_off(monkeypatch):
+    monkeypatch.setenv("RSKILLS_NATIVE", "0")
+    native.library.cache_clear()
+    try:
+        assert native.library() is None
+    finally:
+        monkeypatch.undo()
+        native.library.cache_clear()
+
+
+@built
+def test_the_runner_refuses_arrays_it_cannot_write_through(sim):
+    steps, good = np.full(4, 3), np.zeros((4, 6))
+    lib = native.library()
+    with pytest.raises(ValueError, match="ref must be a C-contiguous float64"):
+        native.BlockRunner(lib, sim.model, sim.data, steps, good, np.zeros((6, 4)).T, 0, False)
+    with pytest.raises(ValueError, match="bias must be a C-contiguous float64"):
+        native.BlockRunner(lib, sim.model, sim.data, steps, good.astype(np.float32), good, 0, False)
+    with pytest.raises(ValueError, match=r"must be \(len\(steps\) = 4, nu\)"):
+        native.BlockRunner(lib, sim.model, sim.data, steps, good[:3], good[:3], 0, False)

@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from functools import partial
 
 import mujoco
 import numpy as np
 
 from rskills.primitives.trajectory import Trajectory
+from rskills.sim import native
 from rskills.sim.blocks import swing_position_at
 from rskills.sim.index import WorldIndex
 from rskills.sim.robots import BIOROB
@@ -64,9 +66,12 @@ class CollisionChecker:
         Extra distance [m] at which an arm geom already counts as colliding (0: penetration only).
     robot : RobotSpec
         The robot the world was built with (its joint and geom names); default the BioRob.
+    native : bool
+        Search the poses with :mod:`rskills.sim.native`'s compiled loop when it is built (the same MuJoCo calls as
+        the Python loop, which runs otherwise).
     """
 
-    def __init__(self, model: mujoco.MjModel, margin: float = 0.0, robot: RobotSpec = BIOROB):
+    def __init__(self, model: mujoco.MjModel, margin: float = 0.0, robot: RobotSpec = BIOROB, native: bool = True):
         if not np.isfinite(margin) or margin < 0:
             raise ValueError(f"margin must be finite and non-negative, got {margin}")
         ix = WorldIndex.of(model, robot)
@@ -76,6 +81,7 @@ class CollisionChecker:
             model.geom_margin[arm_ids] = margin
         self.model = model
         self.margin = float(margin)
+        self.native = native
         self._data = mujoco.MjData(model)
         self._qadr = ix.qadr
         self._qsl = as_slice(ix.qadr)
@@ -107,6 +113,20 @@ class CollisionChecker:
                 found.append((m.geom(g1).name, m.geom(g2).name, dist))
         return found
 
+    def _first_pose_in_contact(self, q: np.ndarray, start: int) -> int:
+        """The first row ``k >= start`` of the poses ``q`` (K, 6) at which MuJoCo finds contacts (the scratch data
+        left at that pose), or K: the Python loop of :func:`rskills.sim.native.first_pose_in_contact`."""
+        # pose() inlined: this loop runs ~100 poses before every trial, and a pose costs ~2 µs in MuJoCo
+        m, d, qpos = self.model, self._data, self._data.qpos[self._qsl]
+        kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
+        for k in range(start, len(q)):
+            qpos[:] = q[k]
+            kinematics(m, d)
+            collision(m, d)
+            if d.ncon:
+                return k
+        return len(q)
+
     def check(self, swing: Trajectory, interval: float = INTERVAL, first_only: bool = True
               ) -> list[SwingCollision]:
         """Contacts along ``swing``, sampled every ``interval`` [s] from its start, and at its end.
@@ -128,19 +148,16 @@ class CollisionChecker:
         if not interval > 0:
             raise ValueError(f"interval must be positive, got {interval}")
         s = np.unique(np.concatenate([np.arange(0.0, swing.duration, interval), [swing.duration]]))
-        q = swing_position_at(swing, s)
+        q = np.ascontiguousarray(swing_position_at(swing, s), dtype=float)
+        lib = native.library() if self.native and isinstance(self._qsl, slice) else None
+        search = partial(native.first_pose_in_contact, lib, self.model, self._data, q, qadr=self._qsl.start) \
+            if lib is not None else partial(self._first_pose_in_contact, q)
         out: list[SwingCollision] = []
-        # pose() inlined: this loop runs ~100 poses before every trial, and a pose costs ~2 µs in MuJoCo
-        m, d, qpos = self.model, self._data, self._data.qpos[self._qsl]
-        kinematics, collision = mujoco.mj_kinematics, mujoco.mj_collision
-        for k in range(len(s)):
-            qpos[:] = q[k]
-            kinematics(m, d)
-            collision(m, d)
-            if not d.ncon:
-                continue
+        k = 0
+        while (k := search(k)) < len(s):
             hits = self._arm_contacts()
             out += [SwingCollision(float(s[k]), g1, g2, dist) for g1, g2, dist in hits]
             if hits and first_only:
                 break
+            k += 1
         return out

@@ -244,6 +244,9 @@ class ArmController:
         of the simulator's model taken when the controller was built.
         """
         m, d = self._id_model, self._scratch
+        lib = native.library() if self.native else None
+        if lib is not None:
+            return native.inverse_dynamics(lib, m, d, q, qd, qdd, self._qsl.start, self._vsl.start)
         out = np.empty((len(q), self.dofs))
         qpos, qvel, qacc = d.qpos[self._qsl], d.qvel[self._vsl], d.qacc[self._vsl]
         force, inverse = d.qfrc_inverse[self._vsl], mujoco.mj_inverse

@@ -84,3 +84,33 @@ def test_the_runner_refuses_arrays_it_cannot_write_through(sim):
         native.BlockRunner(lib, sim.model, sim.data, steps, good.astype(np.float32), good, 0, False)
     with pytest.raises(ValueError, match=r"must be \(len\(steps\) = 4, nu\)"):
         native.BlockRunner(lib, sim.model, sim.data, steps, good[:3], good[:3], 0, False)
+
+
+@built
+def test_the_native_and_the_python_inverse_dynamics_agree_bit_for_bit(sim):
+    rng = np.random.default_rng(5)
+    q = HOME + rng.uniform(-0.3, 0.3, (30, 6))
+    qd, qdd = rng.uniform(-2, 2, (30, 6)), rng.uniform(-30, 30, (30, 6))
+    ours = ArmController(sim).inverse_dynamics(q, qd, qdd)
+    np.testing.assert_array_equal(ours, ArmController(sim, native=False).inverse_dynamics(q, qd, qdd))
+    with pytest.raises(ValueError, match="must be one"):
+        native.inverse_dynamics(native.library(), sim.model, sim.data, q, qd[:3], qdd, 0, 0)
+
+
+@built
+def test_the_native_and_the_python_collision_searches_find_the_same_contacts(sim):
+    """A swing from HOME into a pose with the paddle on link 1: the same contacts at the same times, the first only
+    or all of them, with and without a margin (near misses count); and none along a free swing without one."""
+    from rskills.sim.collision import CollisionChecker
+    from tests.sim.test_trial import _quintic
+
+    folded = np.array([1.46, -1.31, -1.88, 0.06, -1.53, 1.25])
+    into, free = _quintic(HOME, folded), _quintic(HOME, HOME + 0.2)
+    for margin in (0.0, 0.05):
+        ours, python = CollisionChecker(sim.model, margin), CollisionChecker(sim.model, margin, native=False)
+        for first_only in (True, False):
+            found = ours.check(into, first_only=first_only)
+            assert found and found == python.check(into, first_only=first_only)
+        assert len(ours.check(into, first_only=False)) > len(ours.check(into))
+        assert ours.check(free, first_only=False) == python.check(free, first_only=False)
+    assert CollisionChecker(sim.model).check(free) == []

@@ -1,9 +1,11 @@
-"""The controller's block loop compiled against MuJoCo (``block_loop.cc``), loaded with ctypes.
+"""A trial's MuJoCo loops compiled against MuJoCo (``block_loop.cc``), loaded with ctypes.
 
-:class:`rskills.sim.control.ArmController` steps its control blocks through :func:`run_blocks` when the library is
-built for the installed mujoco (``make venv`` builds it: :mod:`rskills.sim.native.build`), else through its own
-Python loop: the same writes and ``mj_step`` calls, so the same physics bit for bit (a test holds the two equal).
-Set ``RSKILLS_NATIVE=0`` to use the Python loop although the library is built.
+:class:`rskills.sim.control.ArmController` steps its control blocks through :class:`BlockRunner` and evaluates its
+inverse dynamics through :func:`inverse_dynamics`, and :class:`rskills.sim.collision.CollisionChecker` searches a
+swing's poses through :func:`first_pose_in_contact`, when the library is built for the installed mujoco (``make
+venv`` builds it: :mod:`rskills.sim.native.build`), else through their own Python loops: the same writes and MuJoCo
+calls, so the same numbers bit for bit (tests hold the two equal). ``RSKILLS_NATIVE=0`` selects the Python loops
+although the library is built.
 """
 
 from __future__ import annotations
@@ -43,7 +45,41 @@ def library() -> ctypes.CDLL | None:
         return None
     lib.rskills_run_blocks.argtypes = _ARGTYPES
     lib.rskills_run_blocks.restype = ctypes.c_int
+    lib.rskills_inverse_dynamics.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4 \
+        + [ctypes.c_int] * 3
+    lib.rskills_inverse_dynamics.restype = ctypes.c_int
+    lib.rskills_first_pose_in_contact.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int,
+                                                  ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
+    lib.rskills_first_pose_in_contact.restype = ctypes.c_int
     return lib
+
+
+def inverse_dynamics(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray, qd: np.ndarray,
+                     qdd: np.ndarray, qadr: int, vadr: int) -> np.ndarray:
+    """``mj_inverse`` at each row of ``q``, ``qd``, ``qdd`` (K, dofs) written at the arm's addresses ``qadr``,
+    ``vadr`` of ``data``; the arm's ``qfrc_inverse`` rows (K, dofs) [N·m]."""
+    q, qd, qdd = (np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd))
+    if not q.shape == qd.shape == qdd.shape or q.ndim != 2:
+        raise ValueError(f"q {q.shape}, qd {qd.shape} and qdd {qdd.shape} must be one (K, dofs) shape")
+    out = np.empty(q.shape)
+    if lib.rskills_inverse_dynamics(model._address, data._address, len(q), q.ctypes.data, qd.ctypes.data,
+                                    qdd.ctypes.data, out.ctypes.data, qadr, vadr, q.shape[1]):
+        raise RuntimeError("MuJoCo raised an error in the native inverse dynamics")
+    return out
+
+
+def first_pose_in_contact(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjData, q: np.ndarray, start: int,
+                          qadr: int) -> int:
+    """The first row ``k >= start`` of the poses ``q`` (K, dofs), C-contiguous float64, at which MuJoCo finds
+    contacts (``mj_kinematics`` + ``mj_collision`` with the joints at ``qadr`` of ``data``; ``data`` left at that
+    pose), or K if none."""
+    if q.dtype != np.float64 or not q.flags.c_contiguous or q.ndim != 2:
+        raise ValueError(f"q must be a C-contiguous float64 (K, dofs) array, got {q.dtype} {q.shape}")
+    k = lib.rskills_first_pose_in_contact(model._address, data._address, start, len(q), q.ctypes.data, qadr,
+                                          q.shape[1])
+    if k < 0:
+        raise RuntimeError("MuJoCo raised an error in the native collision search")
+    return k
 
 
 def _address(array: np.ndarray | None) -> int | None:

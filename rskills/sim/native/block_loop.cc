@@ -1,8 +1,10 @@
-// The controller's block loop in C (rskills.sim.control.ArmController.run; loaded by rskills.sim.native).
+// A trial's MuJoCo loops in C (rskills.sim.control.ArmController.run and .inverse_dynamics, and the collision check
+// of rskills.sim.collision; loaded by rskills.sim.native).
 //
 // Per control block: write the arm actuators' biasprm[0] (feedforward + kd q̇_ref) and ctrl (q_ref), take the
-// block's mj_step calls, sample what the run records. The same writes and the same mj_step calls as the Python
-// loop, so the same physics bit for bit; only the Python between blocks is gone. Nothing here computes a number.
+// block's mj_step calls, sample what the run records. Per inverse-dynamics sample: write the state, mj_inverse,
+// read the torques. Per pose of the collision check: write the joints, kinematics, collision. The same writes and the same MuJoCo calls as the Python loops, so the same numbers bit for bit;
+// only the Python between the calls is gone. Nothing here computes a number itself.
 //
 // Built by `python -m rskills.sim.native.build` against the headers and libmujoco of the installed mujoco wheel.
 // C++ only so that an error MuJoCo raises through the Python bindings' handler (a C++ exception) is caught here
@@ -60,6 +62,42 @@ int rskills_run_blocks(mjModel* m, mjData* d, int k0, int stop, const int* steps
     return -1;
   }
   return stop;
+}
+
+// Inverse dynamics of n samples: per sample k, qpos[qadr ..], qvel[vadr ..], qacc[vadr ..] (dofs each) set from
+// row k of q, qd, qdd, mj_inverse, and qfrc_inverse[vadr ..] into row k of out. Returns 0, or -1 on a MuJoCo error.
+int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q, const double* qd,
+                             const double* qdd, double* out, int qadr, int vadr, int dofs) {
+  const size_t row = dofs * sizeof(double);
+  try {
+    for (long k = 0; k < n; ++k) {
+      std::memcpy(d->qpos + qadr, q + k * dofs, row);
+      std::memcpy(d->qvel + vadr, qd + k * dofs, row);
+      std::memcpy(d->qacc + vadr, qdd + k * dofs, row);
+      mj_inverse(m, d);
+      std::memcpy(out + k * dofs, d->qfrc_inverse + vadr, row);
+    }
+  } catch (...) {
+    return -1;
+  }
+  return 0;
+}
+
+// The collision check's search (rskills.sim.collision.CollisionChecker.check): for poses k = k0, k0 + 1, ... < n,
+// qpos[qadr ..] (dofs) from row k of q, mj_kinematics, mj_collision; returns the first k with contacts (the data
+// left at that pose), n if none, or -1 on a MuJoCo error.
+int rskills_first_pose_in_contact(const mjModel* m, mjData* d, int k0, int n, const double* q, int qadr, int dofs) {
+  try {
+    for (int k = k0; k < n; ++k) {
+      std::memcpy(d->qpos + qadr, q + static_cast<long>(k) * dofs, dofs * sizeof(double));
+      mj_kinematics(m, d);
+      mj_collision(m, d);
+      if (d->ncon > 0) return k;
+    }
+  } catch (...) {
+    return -1;
+  }
+  return n;
 }
 
 }  // extern "C"

@@ -171,17 +171,24 @@ class Feedforward:
             raise ValueError(f"rows [{start}, {stop}) outside the reference's {len(self)}")
         if start == stop:
             return np.empty((0, self._controller.dofs))
-        keep = self._keep
-        need = min(int(np.searchsorted(keep, stop - 1)) + 1, len(keep))  # up to the sample at or after stop − 1
+        keep, stride = self._keep, self._controller.feedforward_stride
+        need = min(-(-(stop - 1) // stride) + 1, len(keep))  # up to the sample at or after stop − 1
         if need > self._done:
             at = keep[self._done:need]
             self._tau[self._done:need] = self._controller.inverse_dynamics(self._q[at], self._qd[at], self._qdd[at])
             self._done = need
         if len(keep) == len(self):  # every sample evaluated (stride 1)
             return self._tau[start:stop].copy()
+        # np.interp's rule on the regular grid of samples, all joints at once: between samples keep[lo] <= k <
+        # keep[lo + 1], slope · (k − keep[lo]) + τ[lo] (exactly τ[lo] at a sample), and the last sample's own value
         k = np.arange(start, stop)
-        tau = self._tau[:need]
-        return np.stack([np.interp(k, keep[:need], tau[:, j]) for j in range(self._controller.dofs)], axis=1)
+        lo = np.minimum(k // stride, len(keep) - 2)
+        x0, tau = keep[lo], self._tau
+        slope = (tau[lo + 1] - tau[lo]) / (keep[lo + 1] - x0)[:, None]
+        out = slope * (k - x0)[:, None] + tau[lo]
+        if stop == len(self):
+            out[-1] = tau[-1]
+        return out
 
 
 class ArmController:
@@ -302,7 +309,7 @@ class ArmController:
             empty = np.empty((0, self.dofs))
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
                             np.empty((0, 3)), empty), False
-        if np.any(np.abs(q_ref) > sim.ctrl_bound):
+        if (np.abs(q_ref) > sim.ctrl_bound).any():
             raise SwingRefused("a reference position is outside the actuators' control range")
         sim.servo(self.kp, self.kd)  # then write only what changes per block
         lazy = isinstance(tau_ff, Feedforward)
@@ -310,11 +317,11 @@ class ArmController:
             bias, filled = np.empty((k_total, self.dofs)), 0  # rows [0, filled) written
         else:  # biasprm[0]: τ = kp (q_ref − q) − kd q̇ + (τ_ff + kd q̇_ref)
             bias, filled = tau_ff + self.kd * qd_ref, k_total
-        steps = np.diff(np.concatenate([[round(d.time / m.opt.timestep)], ends])).tolist()
-        if min(steps) < 1:
+        starts = np.empty_like(ends)
+        starts[0], starts[1:] = round(d.time / m.opt.timestep), ends[:-1]
+        steps = ends - starts
+        if steps.min() < 1:
             raise ValueError("block ends must be after the simulator's current step and increasing")
-        # a held reference (every block's the same, e.g. :meth:`hold_reference`) is written once
-        held = not lazy and bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
         full, joints = record is True, record == "joints"
         states = pp = qs = qds = None
         if full:  # one mj_getState per block (qpos and qvel together) is cheaper than copying four slices
@@ -323,7 +330,7 @@ class ArmController:
         elif joints:  # two slices are cheaper than the whole state
             qs, qds = np.empty((k_total + 1, self.dofs)), np.empty((k_total + 1, self.dofs))
             qs[0], qds[0] = d.qpos[self._qsl], d.qvel[self._vsl]
-        blocks = self._block_runner(steps, bias, np.ascontiguousarray(q_ref, dtype=float), held, watch is not None,
+        blocks = self._block_runner(steps, bias, np.ascontiguousarray(q_ref, dtype=float), lazy, watch is not None,
                                     states, pp, qs, qds)
         stopped, k, n = False, 0, 0
         while k < k_total:
@@ -350,19 +357,22 @@ class ArmController:
         torque = self.kp * (q_ref[:n] - qs[:n]) + self.kd * (qd_ref[:n] - qds[:n]) + tau
         return BlockLog(ends[:n].copy(), qs[1:].copy(), qds[1:].copy(), bp, bvel, pp, torque), stopped
 
-    def _block_runner(self, steps: list[int], bias: np.ndarray, q_ref: np.ndarray, held: bool, watch: bool,
+    def _block_runner(self, steps: np.ndarray, bias: np.ndarray, q_ref: np.ndarray, lazy: bool, watch: bool,
                       states: np.ndarray | None, paddle: np.ndarray | None, qs: np.ndarray | None,
                       qds: np.ndarray | None):
         """``blocks(start, stop) -> (next, watch_due)``, running blocks ``[start, stop)`` of one :meth:`run` (see
-        :class:`rskills.sim.native.BlockRunner` for the arguments): the native loop when it is built and the
-        simulator steps MuJoCo itself, else the same loop in Python (``held``: the references are written once)."""
+        :class:`rskills.sim.native.BlockRunner` for the arguments; ``lazy``: ``bias`` is filled as the run goes):
+        the native loop when it is built and the simulator steps MuJoCo itself, else the same loop in Python."""
         sim, m, d = self.sim, self.sim.model, self.sim.data
         plain = type(sim).advance is _PLAIN_ADVANCE
         lib = native.library() if self.native and plain else None
         if lib is not None:
-            return native.BlockRunner(lib, m, d, np.asarray(steps), bias, q_ref, self._asl.start, watch, states,
+            return native.BlockRunner(lib, m, d, steps, bias, q_ref, self._asl.start, watch, states,
                                       _STATE_QPOS_QVEL, paddle, self._paddle_site, qs, qds, self._qsl.start,
                                       self._vsl.start)
+        steps = steps.tolist()  # a list's items are cheaper to take one by one
+        # a held reference (every block's the same, e.g. :meth:`hold_reference`) is written once
+        held = not lazy and bool((q_ref == q_ref[0]).all() and (bias == bias[0]).all())
         # views bound once (slices where the addresses are contiguous): the loop is the hot path
         bias_col, ctrl = m.actuator_biasprm[self._asl, 0], d.ctrl[self._asl]
         # mj_step itself when the simulator steps MuJoCo (a Python call less per block); a subclass's own advance

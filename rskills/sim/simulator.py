@@ -246,7 +246,7 @@ class Simulator:
         does; a caller that then writes ``biasprm[:, 0]`` (feedforward + ``kd q̇_ref``) and ``ctrl`` (``q_ref``) per
         block and calls ``mj_step`` runs the same control (:class:`rskills.sim.control.ArmController`).
         :meth:`step` turns them back into torque motors; :meth:`step_pd` with other gains rewrites them."""
-        m, act = self.model, self._act
+        m, act = self.model, self._asl
         m.actuator_gainprm[act, 0] = kp
         m.actuator_biasprm[act, 1] = -kp
         m.actuator_biasprm[act, 2] = -kd

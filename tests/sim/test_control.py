@@ -104,7 +104,8 @@ def test_follow_through_blocks_are_sampled_at_their_own_midpoints(sim):
 def test_a_lazy_feedforward_equals_the_whole_one_row_for_row(sim):
     """Rows of a :class:`Feedforward` asked for in any chunks equal the same rows of the whole feedforward bit for
     bit (the evaluated samples are the whole reference's), for a stride that divides the length and one that does
-    not, and a run with it steps the same physics as with the array."""
+    not; the whole is the samples' linear interpolation (np.interp's) and exactly the samples at their rows; and a run
+    with it steps the same physics as with the array."""
     from rskills.sim.control import Feedforward
 
     rng = np.random.default_rng(4)
@@ -119,6 +120,12 @@ def test_a_lazy_feedforward_equals_the_whole_one_row_for_row(sim):
         parts = [lazy.rows(a, b) for a, b in zip(cuts[:-1], cuts[1:])]
         np.testing.assert_array_equal(np.concatenate(parts), whole)
         np.testing.assert_array_equal(Feedforward(ctl, q, qd, qdd).rows(50, 51), whole[50:51])
+        samples = np.unique(np.append(np.arange(0, n, stride), n - 1))
+        tau = ctl.inverse_dynamics(q[samples], qd[samples], qdd[samples])
+        by_interp = np.stack([np.interp(np.arange(n), samples, column) for column in tau.T], axis=1)
+        # np.interp's rule: equal bit for bit where NumPy evaluates it without a fused multiply-add (x86-64)
+        np.testing.assert_allclose(whole, by_interp, rtol=4 * np.finfo(float).eps, atol=0)
+        np.testing.assert_array_equal(whole[samples], tau)  # the samples themselves, exactly
     with pytest.raises(ValueError, match="outside"):
         lazy.rows(100, 102)
     p, v = throws(1)

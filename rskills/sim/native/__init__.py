@@ -21,11 +21,17 @@ import numpy as np
 SOURCE = Path(__file__).with_name("block_loop.cc")
 """The C++ source."""
 
-_INT_P = ctypes.POINTER(ctypes.c_int)
-_ARGTYPES = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p,
-             ctypes.c_void_p, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, _INT_P, _INT_P,
-             ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p,
-             ctypes.c_int, ctypes.c_int, ctypes.c_int]
+
+
+class BlockRun(ctypes.Structure):
+    """``block_loop.cc``'s ``BlockRun``, field for field (the loader checks the two sizes agree)."""
+
+    _fields_ = [("m", ctypes.c_void_p), ("d", ctypes.c_void_p), ("steps", ctypes.c_void_p),
+                ("bias", ctypes.c_void_p), ("ref", ctypes.c_void_p), ("act0", ctypes.c_int), ("nu", ctypes.c_int),
+                ("watch", ctypes.c_int), ("had_contacts", ctypes.c_int), ("watch_due", ctypes.c_int),
+                ("states", ctypes.c_void_p), ("state_spec", ctypes.c_int), ("paddle", ctypes.c_void_p),
+                ("paddle_site", ctypes.c_int), ("qs", ctypes.c_void_p), ("qds", ctypes.c_void_p),
+                ("qadr", ctypes.c_int), ("vadr", ctypes.c_int), ("dofs", ctypes.c_int)]
 
 
 def library_path() -> Path:
@@ -41,9 +47,9 @@ def library() -> ctypes.CDLL | None:
     if os.environ.get("RSKILLS_NATIVE", "1") == "0" or not path.exists():
         return None
     lib = ctypes.CDLL(str(path))
-    if lib.rskills_header_version() != mujoco.mj_version():
+    if lib.rskills_header_version() != mujoco.mj_version() or lib.rskills_block_run_size() != ctypes.sizeof(BlockRun):
         return None
-    lib.rskills_run_blocks.argtypes = _ARGTYPES
+    lib.rskills_run_blocks.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
     lib.rskills_run_blocks.restype = ctypes.c_int
     lib.rskills_inverse_dynamics.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4 \
         + [ctypes.c_int] * 3
@@ -119,18 +125,16 @@ class BlockRunner:
             raise ValueError(f"bias {bias.shape} and ref {ref.shape} must be (len(steps) = {len(steps)}, nu)")
         self._steps = np.ascontiguousarray(steps, dtype=np.intc)
         self._keep = (bias, ref, states, paddle, qs, qds)  # alive while the library writes into them
-        self.had_contacts, self._due = ctypes.c_int(1), ctypes.c_int(0)
-        nu = bias.shape[1]
-        dofs = 0 if qs is None else qs.shape[1]
-        self._call = functools.partial(lib.rskills_run_blocks, model._address, data._address)
-        self._tail = (self._steps.ctypes.data, bias.ctypes.data, ref.ctypes.data, nu, act0, nu, int(watch),
-                      ctypes.byref(self.had_contacts), ctypes.byref(self._due), _address(states), state_spec,
-                      _address(paddle), paddle_site, _address(qs), _address(qds), qadr, vadr, dofs)
+        self._run = run = BlockRun(model._address, data._address, self._steps.ctypes.data, bias.ctypes.data,
+                                   ref.ctypes.data, act0, bias.shape[1], int(watch), 1, 0, _address(states),
+                                   state_spec, _address(paddle), paddle_site, _address(qs), _address(qds), qadr, vadr,
+                                   0 if qs is None else qs.shape[1])
+        self._call = functools.partial(lib.rskills_run_blocks, ctypes.addressof(run))
 
     def __call__(self, start: int, stop: int) -> tuple[int, bool]:
         """Run blocks ``[start, stop)``; return the index after the last block run and whether the watch is due
         after it. Raises RuntimeError if MuJoCo raised an error inside."""
-        k = self._call(start, stop, *self._tail)
+        k = self._call(start, stop)
         if k < 0:
             raise RuntimeError(f"MuJoCo raised an error in the native block loop (blocks {start} to {stop})")
-        return k, bool(self._due.value)
+        return k, bool(self._run.watch_due)

@@ -19,42 +19,57 @@ extern "C" {
 // The MuJoCo headers this library was compiled against (mjVERSION_HEADER); the loader compares it with mj_version.
 int rskills_header_version(void) { return mjVERSION_HEADER; }
 
-// Runs blocks k0, k0 + 1, ... up to stop (exclusive) and returns the index after the last block run, or -1 if
-// MuJoCo raised an error (the state is then MuJoCo's at the error).
-//
-// steps      (K,) physics steps per block
-// bias, ref  rows of nu doubles per block: biasprm[0] and ctrl of actuators act0 .. act0 + nu - 1; the row of
-//            block k starts at k * row_stride (row_stride 0: one row held for every block)
-// watch      if nonzero, return right after a block with contacts (d->ncon > 0) or after the first block without
-//            them following one with them (*had_contacts, updated), setting *watch_due to 1; otherwise 0
-// states     if not NULL: mj_getState(state_spec) at each block's end into row k + 1 (of mj_stateSize doubles),
-//            and paddle (3 doubles per block, row k) the site's position
-// qs, qds    if not NULL (and states is NULL): qpos[qadr ..] and qvel[vadr ..] (dofs each) into row k + 1
-int rskills_run_blocks(mjModel* m, mjData* d, int k0, int stop, const int* steps, const double* bias,
-                       const double* ref, int row_stride, int act0, int nu, int watch, int* had_contacts,
-                       int* watch_due, double* states, int state_spec, double* paddle, int paddle_site,
-                       double* qs, double* qds, int qadr, int vadr, int dofs) {
-  *watch_due = 0;
-  const int nstate = states ? mj_stateSize(m, state_spec) : 0;
+// One run of control blocks: what rskills_run_blocks reads and writes (rskills.sim.native.BlockRun, field for field).
+struct BlockRun {
+  mjModel* m;
+  mjData* d;
+  const int* steps;    // (K,) physics steps per block
+  const double* bias;  // rows of nu doubles per block: biasprm[0] and ctrl of actuators act0 .. act0 + nu - 1
+  const double* ref;
+  int act0;
+  int nu;
+  int watch;         // nonzero: return right after a block with contacts (d->ncon > 0), or after the first block
+  int had_contacts;  // without them that follows one with them (had_contacts updated, watch_due set to 1)
+  int watch_due;
+  double* states;  // if not NULL: mj_getState(state_spec) at each block's end into row k + 1 (of mj_stateSize
+  int state_spec;  // doubles), and the paddle site's position into row k of paddle (3 doubles per block)
+  double* paddle;
+  int paddle_site;
+  double* qs;  // if not NULL (and states is NULL): qpos[qadr ..] and qvel[vadr ..] (dofs each) into row k + 1
+  double* qds;
+  int qadr;
+  int vadr;
+  int dofs;
+};
+
+int rskills_block_run_size(void) { return sizeof(BlockRun); }
+
+// Runs blocks k0, k0 + 1, ... up to stop (exclusive) of the run r and returns the index after the last block run,
+// or -1 if MuJoCo raised an error (the state is then MuJoCo's at the error).
+int rskills_run_blocks(BlockRun* r, int k0, int stop) {
+  mjModel* m = r->m;
+  mjData* d = r->d;
+  r->watch_due = 0;
+  const int nstate = r->states ? mj_stateSize(m, r->state_spec) : 0;
   try {
     for (int k = k0; k < stop; ++k) {
-      const double* b = bias + static_cast<long>(k) * row_stride;
-      const double* r = ref + static_cast<long>(k) * row_stride;
-      for (int i = 0; i < nu; ++i) {
-        m->actuator_biasprm[(act0 + i) * mjNBIAS] = b[i];
-        d->ctrl[act0 + i] = r[i];
+      const double* b = r->bias + static_cast<long>(k) * r->nu;
+      const double* c = r->ref + static_cast<long>(k) * r->nu;
+      for (int i = 0; i < r->nu; ++i) {
+        m->actuator_biasprm[(r->act0 + i) * mjNBIAS] = b[i];
+        d->ctrl[r->act0 + i] = c[i];
       }
-      for (int s = 0; s < steps[k]; ++s) mj_step(m, d);
-      if (states) {
-        mj_getState(m, d, states + static_cast<long>(k + 1) * nstate, state_spec);
-        std::memcpy(paddle + 3L * k, d->site_xpos + 3L * paddle_site, 3 * sizeof(double));
-      } else if (qs) {
-        std::memcpy(qs + static_cast<long>(k + 1) * dofs, d->qpos + qadr, dofs * sizeof(double));
-        std::memcpy(qds + static_cast<long>(k + 1) * dofs, d->qvel + vadr, dofs * sizeof(double));
+      for (int s = 0; s < r->steps[k]; ++s) mj_step(m, d);
+      if (r->states) {
+        mj_getState(m, d, r->states + static_cast<long>(k + 1) * nstate, r->state_spec);
+        std::memcpy(r->paddle + 3L * k, d->site_xpos + 3L * r->paddle_site, 3 * sizeof(double));
+      } else if (r->qs) {
+        std::memcpy(r->qs + static_cast<long>(k + 1) * r->dofs, d->qpos + r->qadr, r->dofs * sizeof(double));
+        std::memcpy(r->qds + static_cast<long>(k + 1) * r->dofs, d->qvel + r->vadr, r->dofs * sizeof(double));
       }
-      if (watch && (d->ncon > 0 || *had_contacts)) {
-        *had_contacts = d->ncon > 0;
-        *watch_due = 1;
+      if (r->watch && (d->ncon > 0 || r->had_contacts)) {
+        r->had_contacts = d->ncon > 0;
+        r->watch_due = 1;
         return k + 1;
       }
     }

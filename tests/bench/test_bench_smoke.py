@@ -7,6 +7,7 @@ import pytest
 
 from rskills.bench.__main__ import main
 from rskills.bench.report import render_markdown
+from rskills.sim import native
 
 pytestmark = pytest.mark.slow  # the module's fixture runs every benchmark once
 
@@ -110,5 +111,6 @@ def test_learning_trial_floor_replays_the_trial_and_the_breakdown_adds_up(quick_
         breakdown = problem["breakdown_ms_per_trial"]
         assert sum(breakdown.values()) == pytest.approx(problem["loop_trial_ms"], rel=1e-9), name
         assert (breakdown["state_flight"] > 0) == (name == "learning_trial_ekf"), name
+        assert problem["native_loops"] == (native.library() is not None), name
         floor = results["cases"][name]["baselines"]["floor"]
         assert floor["trial_over_floor"] == pytest.approx(1 / floor["speedup_median"])

@@ -114,3 +114,24 @@ def test_the_native_and_the_python_collision_searches_find_the_same_contacts(sim
         assert len(ours.check(into, first_only=False)) > len(ours.check(into))
         assert ours.check(free, first_only=False) == python.check(free, first_only=False)
     assert CollisionChecker(sim.model).check(free) == []
+
+
+@built
+def test_a_mujoco_error_in_the_native_loops_raises_with_mujocos_message():
+    """MuJoCo's default error handler would end the process; the block loop raises instead, with MuJoCo's message
+    (the inverse dynamics and the collision search share its handling)."""
+    import mujoco
+
+    xml = """<mujoco><size memory="2000"/><worldbody><geom type="plane" size="1 1 .1"/>
+      <body pos="0 0 .09"><freejoint/><geom size=".1"/></body></worldbody></mujoco>"""  # too small for a contact
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    with pytest.raises(mujoco.FatalError):  # what the bindings raise for the same step
+        mujoco.mj_step(m, d)
+    lib = native.library()
+    d = mujoco.MjData(m)
+    runner = native.BlockRunner(lib, m, d, np.array([2]), np.zeros((1, 0)), np.zeros((1, 0)), 0, False)
+    with pytest.raises(RuntimeError, match="block loop .*mj_stackAlloc: out of memory"):
+        runner(0, 1)
+    with pytest.raises(mujoco.FatalError):  # and afterwards the bindings' own handling as before
+        mujoco.mj_step(m, mujoco.MjData(m))

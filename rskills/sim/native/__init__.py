@@ -49,6 +49,7 @@ def library() -> ctypes.CDLL | None:
     lib = ctypes.CDLL(str(path))
     if lib.rskills_header_version() != mujoco.mj_version() or lib.rskills_block_run_size() != ctypes.sizeof(BlockRun):
         return None
+    lib.rskills_last_error.restype = ctypes.c_char_p
     lib.rskills_run_blocks.argtypes = [ctypes.c_void_p, ctypes.c_int, ctypes.c_int]
     lib.rskills_run_blocks.restype = ctypes.c_int
     lib.rskills_inverse_dynamics.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_int] + [ctypes.c_void_p] * 4 \
@@ -70,7 +71,7 @@ def inverse_dynamics(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjDat
     out = np.empty(q.shape)
     if lib.rskills_inverse_dynamics(model._address, data._address, len(q), q.ctypes.data, qd.ctypes.data,
                                     qdd.ctypes.data, out.ctypes.data, qadr, vadr, q.shape[1]):
-        raise RuntimeError("MuJoCo raised an error in the native inverse dynamics")
+        raise RuntimeError(f"MuJoCo raised an error in the native inverse dynamics: {_last_error(lib)}")
     return out
 
 
@@ -84,8 +85,12 @@ def first_pose_in_contact(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.
     k = lib.rskills_first_pose_in_contact(model._address, data._address, start, len(q), q.ctypes.data, qadr,
                                           q.shape[1])
     if k < 0:
-        raise RuntimeError("MuJoCo raised an error in the native collision search")
+        raise RuntimeError(f"MuJoCo raised an error in the native collision search: {_last_error(lib)}")
     return k
+
+
+def _last_error(lib: ctypes.CDLL) -> str:
+    return lib.rskills_last_error().decode(errors="replace")
 
 
 def _address(array: np.ndarray | None) -> int | None:
@@ -129,12 +134,13 @@ class BlockRunner:
                                    ref.ctypes.data, act0, bias.shape[1], int(watch), 1, 0, _address(states),
                                    state_spec, _address(paddle), paddle_site, _address(qs), _address(qds), qadr, vadr,
                                    0 if qs is None else qs.shape[1])
-        self._call = functools.partial(lib.rskills_run_blocks, ctypes.addressof(run))
+        self._lib, self._call = lib, functools.partial(lib.rskills_run_blocks, ctypes.addressof(run))
 
     def __call__(self, start: int, stop: int) -> tuple[int, bool]:
         """Run blocks ``[start, stop)``; return the index after the last block run and whether the watch is due
         after it. Raises RuntimeError if MuJoCo raised an error inside."""
         k = self._call(start, stop)
         if k < 0:
-            raise RuntimeError(f"MuJoCo raised an error in the native block loop (blocks {start} to {stop})")
+            raise RuntimeError(f"MuJoCo raised an error in the native block loop (blocks {start} to {stop}): "
+                               f"{_last_error(self._lib)}")
         return k, bool(self._run.watch_due)

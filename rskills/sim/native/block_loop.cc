@@ -7,14 +7,41 @@
 // only the Python between the calls is gone. Nothing here computes a number itself.
 //
 // Built by `python -m rskills.sim.native.build` against the headers and libmujoco of the installed mujoco wheel.
-// C++ only so that an error MuJoCo raises through the Python bindings' handler (a C++ exception) is caught here
-// and returned as a code instead of unwinding through ctypes.
+// C++ so that an error MuJoCo raises (mju_error) is thrown while these functions run, caught here and returned as a
+// code, instead of MuJoCo's default handler ending the process.
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include <mujoco/mujoco.h>
 
+namespace {
+
+// mju_error's handler while a function below runs: MuJoCo's default prints and exits the process; this throws, so
+// that the function returns -1 and Python raises (the bindings install their own handler only around their calls).
+void Throw(const char* message) { throw std::runtime_error(message); }
+
+// Installs Throw for its scope and restores the previous handler.
+class ErrorsThrow {
+ public:
+  ErrorsThrow() : previous_(mju_user_error) { mju_user_error = Throw; }
+  ~ErrorsThrow() { mju_user_error = previous_; }
+  ErrorsThrow(const ErrorsThrow&) = delete;
+  ErrorsThrow& operator=(const ErrorsThrow&) = delete;
+
+ private:
+  void (*previous_)(const char*);
+};
+
+thread_local std::string last_error;
+
+}  // namespace
+
 extern "C" {
+
+// MuJoCo's message of the last error a function below returned -1 for.
+const char* rskills_last_error(void) { return last_error.c_str(); }
 
 // The MuJoCo headers this library was compiled against (mjVERSION_HEADER); the loader compares it with mj_version.
 int rskills_header_version(void) { return mjVERSION_HEADER; }
@@ -51,6 +78,7 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
   mjData* d = r->d;
   r->watch_due = 0;
   const int nstate = r->states ? mj_stateSize(m, r->state_spec) : 0;
+  ErrorsThrow errors_throw;
   try {
     for (int k = k0; k < stop; ++k) {
       const double* b = r->bias + static_cast<long>(k) * r->nu;
@@ -73,7 +101,11 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
         return k + 1;
       }
     }
+  } catch (const std::exception& error) {
+    last_error = error.what();
+    return -1;
   } catch (...) {
+    last_error = "unknown error";
     return -1;
   }
   return stop;
@@ -84,6 +116,7 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
 int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q, const double* qd,
                              const double* qdd, double* out, int qadr, int vadr, int dofs) {
   const size_t row = dofs * sizeof(double);
+  ErrorsThrow errors_throw;
   try {
     for (long k = 0; k < n; ++k) {
       std::memcpy(d->qpos + qadr, q + k * dofs, row);
@@ -92,7 +125,11 @@ int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q
       mj_inverse(m, d);
       std::memcpy(out + k * dofs, d->qfrc_inverse + vadr, row);
     }
+  } catch (const std::exception& error) {
+    last_error = error.what();
+    return -1;
   } catch (...) {
+    last_error = "unknown error";
     return -1;
   }
   return 0;
@@ -102,6 +139,7 @@ int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q
 // qpos[qadr ..] (dofs) from row k of q, mj_kinematics, mj_collision; returns the first k with contacts (the data
 // left at that pose), n if none, or -1 on a MuJoCo error.
 int rskills_first_pose_in_contact(const mjModel* m, mjData* d, int k0, int n, const double* q, int qadr, int dofs) {
+  ErrorsThrow errors_throw;
   try {
     for (int k = k0; k < n; ++k) {
       std::memcpy(d->qpos + qadr, q + static_cast<long>(k) * dofs, dofs * sizeof(double));
@@ -109,7 +147,11 @@ int rskills_first_pose_in_contact(const mjModel* m, mjData* d, int k0, int n, co
       mj_collision(m, d);
       if (d->ncon > 0) return k;
     }
+  } catch (const std::exception& error) {
+    last_error = error.what();
+    return -1;
   } catch (...) {
+    last_error = "unknown error";
     return -1;
   }
   return n;

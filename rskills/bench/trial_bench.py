@@ -56,7 +56,6 @@ CONF = Path(__file__).resolve().parents[2] / "conf"
 FULL_PHYSICS = mujoco.mjtState.mjSTATE_FULLPHYSICS
 CATEGORIES = {
     "stepping": [(ArmController, "run")],
-    "stepping_native": [(native.BlockRunner, "__call__")],
     "control": [(ArmController, "swing_reference"), (ArmController, "hold_reference"), (ArmController, "evaluate"),
                 (Feedforward, "rows"), (TrialRunner, "__call__"), (Striker, "play")],
     "collision_check": [(CollisionChecker, "check")],
@@ -71,13 +70,13 @@ CATEGORIES = {
 }
 """Breakdown categories and what each times (exclusive times: a nested call is its own category's). Each is called
 a few times per trial, so that the clock readings cost little. ``stepping`` is the controller's loop around
-``mj_step``: with :mod:`rskills.sim.native` built, the compiled block loop (reported as ``physics``: the trial's own
-stepping, which may cost less than the floor, ``mujoco.rollout`` copying every step's state out) and the Python
-around it (``stepping_python``); without it, the floor's engine time (``physics``) plus the Python around it
-(``stepping_python``, the difference). Either way the breakdown adds up to the loop's trial. ``control`` is
-the references and feedforward (also a lazy feedforward's rows, evaluated inside the block loop), the tracking
-error, the trial's set-up; ``state_flight`` the ball's flight up to the decision (EKF state only, its physics
-included), ``state_source`` the motion capture and the EKF; ``loop`` the learning loop's own per trial."""
+``mj_step`` (with :mod:`rskills.sim.native` built, its compiled block loop and the Python around it): the floor's
+engine time (``physics``) plus the rest (``stepping_python``, the difference; below zero where the trial's own
+stepping costs less than ``mujoco.rollout``'s, which copies every step's state out). The compiled loop's calls are
+not timed apart: a clock reading costs ~1 µs of process time, and the loop returns to Python ~12 times a trial.
+``control`` is the references and feedforward (also a lazy feedforward's rows, evaluated inside the block loop),
+the tracking error, the trial's set-up; ``state_flight`` the ball's flight up to the decision (EKF state only, its
+physics included), ``state_source`` the motion capture and the EKF; ``loop`` the learning loop's own per trial."""
 SIMULATION = ("stepping", "control", "collision_check", "referee", "logging")
 """The categories inside :meth:`Striker.play`, a trial's simulation (its records are ``logging``)."""
 
@@ -361,10 +360,8 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
     sim_s = statistics.median(sim_all)
     loop_s = median([c.inclusive["LearningLoop.trial"] - f for c, f in zip(rounds_out, floors)])
     breakdown = {key: median([c.exclusive[key] for c in rounds_out]) for key in CATEGORIES}
-    native_s = breakdown.pop("stepping_native")
-    compiled = native_s > 0  # the trial's own stepping is then the compiled loop's, else the floor's estimate
-    breakdown["physics"] = native_s if compiled else floor_s
-    breakdown["stepping_python"] = breakdown.pop("stepping") - (0.0 if compiled else floor_s)
+    breakdown["physics"] = floor_s
+    breakdown["stepping_python"] = breakdown.pop("stepping") - floor_s
     ratios = [c.inclusive["Striker.play"] / f for c, f in zip(rounds_out, floors)]
     total_steps = sum(r[2].shape[1] for r in replays)
     ratio = sim_s / floor_s
@@ -372,7 +369,7 @@ def bench_learning_trial(state_source: str = "launch", train_throws: int = 50, t
         "title": f"Learning-loop trial against the engine's floor ({overrides[0].split('=')[1]})",
         "problem": {"overrides": overrides, "trials": trials, "rounds": rounds, "clock": "process time",
                     "physics_steps_per_trial": total_steps / trials,
-                    "floor_replay_ball_difference_m": drift, "native_loops": compiled,
+                    "floor_replay_ball_difference_m": drift, "native_loops": native.library() is not None,
                     "breakdown_ms_per_trial": {key: 1e3 * value for key, value in breakdown.items()},
                     "loop_trial_ms": 1e3 * loop_s, "loop_trial_over_floor": loop_s / floor_s,
                     "trial_over_floor_per_round": ratios, "interleaved": "per trial"},

@@ -1,14 +1,15 @@
-// A trial's MuJoCo loops in C (rskills.sim.control.ArmController.run and .inverse_dynamics, and the collision check
-// of rskills.sim.collision; loaded by rskills.sim.native).
+// A trial's MuJoCo loops in C++ (rskills.sim.control.ArmController.run and .inverse_dynamics, and the collision
+// check of rskills.sim.collision; loaded by rskills.sim.native).
 //
 // Per control block: write the arm actuators' biasprm[0] (feedforward + kd q̇_ref) and ctrl (q_ref), take the
 // block's mj_step calls, sample what the run records. Per inverse-dynamics sample: write the state, mj_inverse,
-// read the torques. Per pose of the collision check: write the joints, kinematics, collision. The same writes and the same MuJoCo calls as the Python loops, so the same numbers bit for bit;
-// only the Python between the calls is gone. Nothing here computes a number itself.
+// read the torques. Per pose of the collision check: write the joints, kinematics, collision. The same writes and
+// the same MuJoCo calls as the Python loops, so the same numbers bit for bit; only the Python between the calls is
+// gone. Nothing here computes a number itself.
 //
 // Built by `python -m rskills.sim.native.build` against the headers and libmujoco of the installed mujoco wheel.
-// C++ so that an error MuJoCo raises (mju_error) is thrown while these functions run, caught here and returned as a
-// code, instead of MuJoCo's default handler ending the process.
+// C++ so that an error MuJoCo raises (mju_error) is thrown while these functions run, caught here and returned as
+// -1 with its message (rskills_last_error), instead of MuJoCo's default handler ending the process.
 
 #include <cstring>
 #include <stdexcept>
@@ -18,23 +19,29 @@
 
 namespace {
 
-// mju_error's handler while a function below runs: MuJoCo's default prints and exits the process; this throws, so
-// that the function returns -1 and Python raises (the bindings install their own handler only around their calls).
+thread_local std::string last_error;
+
+// mju_error's handler while a function below runs: MuJoCo's default prints and exits the process; this throws (the
+// Python bindings install their own handler only around their own calls).
 void Throw(const char* message) { throw std::runtime_error(message); }
 
-// Installs Throw for its scope and restores the previous handler.
-class ErrorsThrow {
- public:
-  ErrorsThrow() : previous_(mju_user_error) { mju_user_error = Throw; }
-  ~ErrorsThrow() { mju_user_error = previous_; }
-  ErrorsThrow(const ErrorsThrow&) = delete;
-  ErrorsThrow& operator=(const ErrorsThrow&) = delete;
-
- private:
-  void (*previous_)(const char*);
-};
-
-thread_local std::string last_error;
+// Runs body() with Throw as MuJoCo's error handler (the previous one restored after); its result, or -1 with the
+// error's message in last_error.
+template <typename Body>
+int Guarded(Body body) {
+  void (*previous)(const char*) = mju_user_error;
+  mju_user_error = Throw;
+  int result = -1;
+  try {
+    result = body();
+  } catch (const std::exception& error) {
+    last_error = error.what();
+  } catch (...) {
+    last_error = "unknown error";
+  }
+  mju_user_error = previous;
+  return result;
+}
 
 }  // namespace
 
@@ -78,8 +85,7 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
   mjData* d = r->d;
   r->watch_due = 0;
   const int nstate = r->states ? mj_stateSize(m, r->state_spec) : 0;
-  ErrorsThrow errors_throw;
-  try {
+  return Guarded([&] {
     for (int k = k0; k < stop; ++k) {
       const double* b = r->bias + static_cast<long>(k) * r->nu;
       const double* c = r->ref + static_cast<long>(k) * r->nu;
@@ -101,14 +107,8 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
         return k + 1;
       }
     }
-  } catch (const std::exception& error) {
-    last_error = error.what();
-    return -1;
-  } catch (...) {
-    last_error = "unknown error";
-    return -1;
-  }
-  return stop;
+    return stop;
+  });
 }
 
 // Inverse dynamics of n samples: per sample k, qpos[qadr ..], qvel[vadr ..], qacc[vadr ..] (dofs each) set from
@@ -116,8 +116,7 @@ int rskills_run_blocks(BlockRun* r, int k0, int stop) {
 int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q, const double* qd,
                              const double* qdd, double* out, int qadr, int vadr, int dofs) {
   const size_t row = dofs * sizeof(double);
-  ErrorsThrow errors_throw;
-  try {
+  return Guarded([&] {
     for (long k = 0; k < n; ++k) {
       std::memcpy(d->qpos + qadr, q + k * dofs, row);
       std::memcpy(d->qvel + vadr, qd + k * dofs, row);
@@ -125,36 +124,23 @@ int rskills_inverse_dynamics(const mjModel* m, mjData* d, int n, const double* q
       mj_inverse(m, d);
       std::memcpy(out + k * dofs, d->qfrc_inverse + vadr, row);
     }
-  } catch (const std::exception& error) {
-    last_error = error.what();
-    return -1;
-  } catch (...) {
-    last_error = "unknown error";
-    return -1;
-  }
-  return 0;
+    return 0;
+  });
 }
 
 // The collision check's search (rskills.sim.collision.CollisionChecker.check): for poses k = k0, k0 + 1, ... < n,
 // qpos[qadr ..] (dofs) from row k of q, mj_kinematics, mj_collision; returns the first k with contacts (the data
 // left at that pose), n if none, or -1 on a MuJoCo error.
 int rskills_first_pose_in_contact(const mjModel* m, mjData* d, int k0, int n, const double* q, int qadr, int dofs) {
-  ErrorsThrow errors_throw;
-  try {
+  return Guarded([&] {
     for (int k = k0; k < n; ++k) {
       std::memcpy(d->qpos + qadr, q + static_cast<long>(k) * dofs, dofs * sizeof(double));
       mj_kinematics(m, d);
       mj_collision(m, d);
       if (d->ncon > 0) return k;
     }
-  } catch (const std::exception& error) {
-    last_error = error.what();
-    return -1;
-  } catch (...) {
-    last_error = "unknown error";
-    return -1;
-  }
-  return n;
+    return n;
+  });
 }
 
 }  // extern "C"

@@ -10,9 +10,10 @@ Coriolis, gravity, joint damping) evaluated along the reference, so that the PD 
 
 Fast path. The reference is sampled at the midpoint of control blocks of ``substeps`` physics steps (default
 3, i.e. 1/600 s); in each block MuJoCo itself evaluates the PD at every physics step (the actuators as affine
-servos, as :meth:`Simulator.step_pd` sets them up) with the inverse-dynamics torque as a held feedforward, so the
-only Python per block is two small array writes and one ``mj_step`` call. Inverse dynamics is computed every
-``feedforward_stride`` blocks and interpolated linearly in between (it is smooth along a smooth reference).
+servos, as :meth:`Simulator.step_pd` sets them up) with the inverse-dynamics torque as a held feedforward, so that
+a block is two small array writes and one ``mj_step`` call: :mod:`rskills.sim.native` makes them in C++ where it is
+built, else a Python loop makes the same ones. Inverse dynamics is computed every ``feedforward_stride`` blocks and
+interpolated linearly in between (it is smooth along a smooth reference).
 
 A swing is checked before it runs (:mod:`rskills.sim.swing_check`); its blocks and its reference on them are
 :mod:`rskills.sim.blocks`'.
@@ -383,8 +384,8 @@ class ArmController:
         if held:
             bias_col[:] = bias[0]
             ctrl[:] = q_ref[0]
-        had_contacts = [True]  # the watch also looks after the first block: contacts seen at the previous run's
-        # end may have ended since
+        # the watch also looks after the first block: contacts seen at the previous run's end may have ended since
+        had_contacts = [True]
 
         def blocks(start: int, stop: int) -> tuple[int, bool]:
             for k in range(start, stop):

@@ -84,6 +84,15 @@ def test_the_runner_refuses_arrays_it_cannot_write_through(sim):
         native.BlockRunner(lib, sim.model, sim.data, steps, good.astype(np.float32), good, 0, False)
     with pytest.raises(ValueError, match=r"must be \(len\(steps\) = 4, nu\)"):
         native.BlockRunner(lib, sim.model, sim.data, steps, good[:3], good[:3], 0, False)
+    with pytest.raises(ValueError, match="actuators 1 .. 6 outside"):  # the library would write past ctrl's end
+        native.BlockRunner(lib, sim.model, sim.data, steps, good, good, 1, False)
+    with pytest.raises(ValueError, match="states must be"):
+        native.BlockRunner(lib, sim.model, sim.data, steps, good, good, 0, False, np.zeros((4, 3)), 6, np.zeros((4, 3)))
+    with pytest.raises(ValueError, match="qs and qds must be"):
+        native.BlockRunner(lib, sim.model, sim.data, steps, good, good, 0, False, qs=np.zeros((4, 6)),
+                           qds=np.zeros((4, 6)))
+    with pytest.raises(ValueError, match="outside the model's"):
+        native.inverse_dynamics(lib, sim.model, sim.data, good, good, good, sim.model.nq - 2, 0)
 
 
 @built

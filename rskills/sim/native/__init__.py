@@ -22,7 +22,6 @@ SOURCE = Path(__file__).with_name("block_loop.cc")
 """The C++ source."""
 
 
-
 class BlockRun(ctypes.Structure):
     """``block_loop.cc``'s ``BlockRun``, field for field (the loader checks the two sizes agree)."""
 
@@ -68,6 +67,7 @@ def inverse_dynamics(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjDat
     q, qd, qdd = (np.ascontiguousarray(x, dtype=np.float64) for x in (q, qd, qdd))
     if not q.shape == qd.shape == qdd.shape or q.ndim != 2:
         raise ValueError(f"q {q.shape}, qd {qd.shape} and qdd {qdd.shape} must be one (K, dofs) shape")
+    _joints_inside(model, qadr, vadr, q.shape[1])
     out = np.empty(q.shape)
     if lib.rskills_inverse_dynamics(model._address, data._address, len(q), q.ctypes.data, qd.ctypes.data,
                                     qdd.ctypes.data, out.ctypes.data, qadr, vadr, q.shape[1]):
@@ -82,11 +82,18 @@ def first_pose_in_contact(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.
     pose), or K if none."""
     if q.dtype != np.float64 or not q.flags.c_contiguous or q.ndim != 2:
         raise ValueError(f"q must be a C-contiguous float64 (K, dofs) array, got {q.dtype} {q.shape}")
+    _joints_inside(model, qadr, 0, q.shape[1])
     k = lib.rskills_first_pose_in_contact(model._address, data._address, start, len(q), q.ctypes.data, qadr,
                                           q.shape[1])
     if k < 0:
         raise RuntimeError(f"MuJoCo raised an error in the native collision search: {_last_error(lib)}")
     return k
+
+
+def _joints_inside(model: mujoco.MjModel, qadr: int, vadr: int, dofs: int) -> None:
+    if not (0 <= qadr <= model.nq - dofs and 0 <= vadr <= model.nv - dofs):
+        raise ValueError(f"joints at qpos {qadr} and qvel {vadr}, {dofs} each, outside the model's "
+                         f"{model.nq} and {model.nv}")
 
 
 def _last_error(lib: ctypes.CDLL) -> str:
@@ -126,8 +133,20 @@ class BlockRunner:
                         ("qds", qds)):
             if a is not None and (a.dtype != np.float64 or not a.flags.c_contiguous):
                 raise ValueError(f"{name} must be a C-contiguous float64 array")
-        if bias.shape != ref.shape or bias.ndim != 2 or len(bias) != len(steps):
-            raise ValueError(f"bias {bias.shape} and ref {ref.shape} must be (len(steps) = {len(steps)}, nu)")
+        k, nu = len(steps), bias.shape[-1]
+        if bias.shape != ref.shape or bias.ndim != 2 or len(bias) != k:
+            raise ValueError(f"bias {bias.shape} and ref {ref.shape} must be (len(steps) = {k}, nu)")
+        if not 0 <= act0 <= model.nu - nu:
+            raise ValueError(f"actuators {act0} .. {act0 + nu - 1} outside the model's {model.nu}")
+        if states is not None and (states.shape != (k + 1, mujoco.mj_stateSize(model, state_spec))
+                                   or paddle is None or paddle.shape != (k, 3)):
+            raise ValueError(f"states must be (K + 1, its state size) and paddle (K, 3) for K = {k} blocks")
+        if qs is not None:
+            dofs = qs.shape[-1]
+            if qds is None or qs.shape != qds.shape or qs.shape != (k + 1, dofs) \
+                    or not (0 <= qadr <= model.nq - dofs and 0 <= vadr <= model.nv - dofs):
+                raise ValueError(f"qs and qds must be (K + 1 = {k + 1}, dofs) with the joints inside the model's "
+                                 f"qpos and qvel")
         self._steps = np.ascontiguousarray(steps, dtype=np.intc)
         self._keep = (bias, ref, states, paddle, qs, qds)  # alive while the library writes into them
         self._run = run = BlockRun(model._address, data._address, self._steps.ctypes.data, bias.ctypes.data,

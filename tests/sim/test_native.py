@@ -1,4 +1,4 @@
-"""The controller's compiled block loop (rskills.sim.native) against its Python loop."""
+"""A trial's compiled MuJoCo loops (rskills.sim.native) against their Python loops, and their bad input."""
 
 import shutil
 

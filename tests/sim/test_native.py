@@ -1,5 +1,6 @@
 """A trial's compiled MuJoCo loops (rskills.sim.native) against their Python loops, and their bad input."""
 
+import os
 import shutil
 
 import numpy as np
@@ -17,6 +18,8 @@ def test_the_library_is_built_where_a_compiler_is():
     """``make venv`` builds it wherever a C++ compiler is (a failed build would silently cost speed)."""
     if shutil.which("c++") is None:
         pytest.skip("no C++ compiler here")
+    if os.environ.get("RSKILLS_NATIVE") == "0":
+        pytest.skip("RSKILLS_NATIVE=0 chooses the Python loops")
     assert native.library() is not None, f"not built: {native.library_path()} (python -m rskills.sim.native.build)"
 
 

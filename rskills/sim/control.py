@@ -161,6 +161,7 @@ class Feedforward:
             keep = np.append(keep, n - 1)
         self._keep = keep
         self._tau = np.empty((len(keep), controller.dofs))
+        self._slope = np.empty((max(len(keep) - 1, 0), controller.dofs))  # per segment between two samples
         self._done = 0  # evaluated: the first _done samples of keep
 
     def __len__(self) -> int:
@@ -176,19 +177,23 @@ class Feedforward:
         need = min(-(-(stop - 1) // stride) + 1, len(keep))  # up to the sample at or after stop − 1
         if need > self._done:
             at = keep[self._done:need]
-            self._tau[self._done:need] = self._controller.inverse_dynamics(self._q[at], self._qd[at], self._qdd[at])
+            self._tau[self._done:need] = self._controller.inverse_dynamics(
+                self._q.take(at, 0), self._qd.take(at, 0), self._qdd.take(at, 0))
+            first = max(self._done - 1, 0)  # the segments between samples that end at a new sample
+            tau = self._tau
+            self._slope[first:need - 1] = (tau[first + 1:need] - tau[first:need - 1]) \
+                / (keep[first + 1:need] - keep[first:need - 1])[:, None]
             self._done = need
         if len(keep) == len(self):  # every sample evaluated (stride 1)
             return self._tau[start:stop].copy()
         # np.interp's rule on the regular grid of samples, all joints at once: between samples keep[lo] <= k <
-        # keep[lo + 1], slope · (k − keep[lo]) + τ[lo] (exactly τ[lo] at a sample), and the last sample's own value
+        # keep[lo + 1], slope · (k − keep[lo]) + τ[lo] with slope = (τ[lo + 1] − τ[lo]) / (keep[lo + 1] − keep[lo])
+        # (exactly τ[lo] at a sample), and the last sample's own value. (take: a fancy index costs 4x as much.)
         k = np.arange(start, stop)
         lo = np.minimum(k // stride, len(keep) - 2)
-        x0, tau = keep[lo], self._tau
-        slope = (tau[lo + 1] - tau[lo]) / (keep[lo + 1] - x0)[:, None]
-        out = slope * (k - x0)[:, None] + tau[lo]
+        out = self._slope.take(lo, 0) * (k - keep.take(lo))[:, None] + self._tau.take(lo, 0)
         if stop == len(self):
-            out[-1] = tau[-1]
+            out[-1] = self._tau[-1]
         return out
 
 

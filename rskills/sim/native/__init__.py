@@ -69,8 +69,8 @@ def inverse_dynamics(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.MjDat
         raise ValueError(f"q {q.shape}, qd {qd.shape} and qdd {qdd.shape} must be one (K, dofs) shape")
     _joints_inside(model, qadr, vadr, q.shape[1])
     out = np.empty(q.shape)
-    if lib.rskills_inverse_dynamics(model._address, data._address, len(q), q.ctypes.data, qd.ctypes.data,
-                                    qdd.ctypes.data, out.ctypes.data, qadr, vadr, q.shape[1]):
+    if lib.rskills_inverse_dynamics(model._address, data._address, len(q), _address(q), _address(qd), _address(qdd),
+                                    _address(out), qadr, vadr, q.shape[1]):
         raise RuntimeError(f"MuJoCo raised an error in the native inverse dynamics: {_last_error(lib)}")
     return out
 
@@ -83,7 +83,7 @@ def first_pose_in_contact(lib: ctypes.CDLL, model: mujoco.MjModel, data: mujoco.
     if q.dtype != np.float64 or not q.flags.c_contiguous or q.ndim != 2:
         raise ValueError(f"q must be a C-contiguous float64 (K, dofs) array, got {q.dtype} {q.shape}")
     _joints_inside(model, qadr, 0, q.shape[1])
-    k = lib.rskills_first_pose_in_contact(model._address, data._address, start, len(q), q.ctypes.data, qadr,
+    k = lib.rskills_first_pose_in_contact(model._address, data._address, start, len(q), _address(q), qadr,
                                           q.shape[1])
     if k < 0:
         raise RuntimeError(f"MuJoCo raised an error in the native collision search: {_last_error(lib)}")
@@ -101,7 +101,19 @@ def _last_error(lib: ctypes.CDLL) -> str:
 
 
 def _address(array: np.ndarray | None) -> int | None:
-    return None if array is None else array.ctypes.data
+    """The address of a C-contiguous array's first element (None for None).
+
+    ``ctypes.c_char.from_buffer`` takes a writable buffer's address for a third of ``array.ctypes.data``'s cost
+    (about 1 µs against 3 µs: ~40 addresses a trial); a read-only or empty array takes the slower way."""
+    if array is None:
+        return None
+    try:
+        return _addressof(_from_buffer(array))
+    except (TypeError, ValueError):
+        return array.ctypes.data
+
+
+_addressof, _from_buffer = ctypes.addressof, ctypes.c_char.from_buffer
 
 
 class BlockRunner:
@@ -149,8 +161,8 @@ class BlockRunner:
                                  f"qpos and qvel")
         self._steps = np.ascontiguousarray(steps, dtype=np.intc)
         self._keep = (bias, ref, states, paddle, qs, qds)  # alive while the library writes into them
-        self._run = run = BlockRun(model._address, data._address, self._steps.ctypes.data, bias.ctypes.data,
-                                   ref.ctypes.data, act0, bias.shape[1], int(watch), 1, 0, _address(states),
+        self._run = run = BlockRun(model._address, data._address, _address(self._steps), _address(bias),
+                                   _address(ref), act0, bias.shape[1], int(watch), 1, 0, _address(states),
                                    state_spec, _address(paddle), paddle_site, _address(qs), _address(qds), qadr, vadr,
                                    0 if qs is None else qs.shape[1])
         self._lib, self._call = lib, functools.partial(lib.rskills_run_blocks, ctypes.addressof(run))

@@ -47,7 +47,8 @@ def position_at(reference: Trajectory, t: np.ndarray) -> np.ndarray:
 
 def _extrapolated(reference: Trajectory, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Time past the reference's end (len(t), 1) [s] and ``t`` clipped to its span (len(t),)."""
-    return np.clip(t - reference.t[-1], 0.0, None)[:, None], np.clip(t, reference.t[0], reference.t[-1])
+    first, last = reference.t[0], reference.t[-1]  # np.minimum(np.maximum(...)): np.clip's rule, without its wrapper
+    return np.maximum(t - last, 0.0)[:, None], np.minimum(np.maximum(t, first), last)
 
 
 def _interp(reference: Trajectory, inside: np.ndarray, values: np.ndarray) -> np.ndarray:

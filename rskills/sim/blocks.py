@@ -28,7 +28,7 @@ def block_ends(start: int, stop: int, substeps: int) -> np.ndarray:
     if stop <= start:
         return np.empty(0, dtype=int)
     first = (start // substeps + 1) * substeps
-    return np.append(np.arange(first, stop, substeps, dtype=int), stop)  # all < stop: sorted, no repeats
+    return np.concatenate((np.arange(first, stop, substeps, dtype=int), (stop,)))  # all < stop: sorted, no repeats
 
 
 def swing_at(swing: Trajectory, s: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -44,7 +44,8 @@ def swing_position_at(swing: Trajectory, s: np.ndarray) -> np.ndarray:
 
 def _swing_times(swing: Trajectory, s: np.ndarray) -> np.ndarray:
     """The swing's own times of ``s`` [s] from its start, clipped to its samples (nothing extrapolated)."""
-    return np.minimum(np.clip(s, 0.0, swing.duration) + swing.t[0], swing.t[-1])
+    clipped = np.minimum(np.maximum(s, 0.0), swing.duration)  # np.clip's rule, without its Python wrapper
+    return np.minimum(clipped + swing.t[0], swing.t[-1])
 
 
 def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = BIOROB
@@ -72,7 +73,7 @@ def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = 
     qdd = -qd_end / tau * decay
     q_min, q_max = robot.lower, robot.upper
     inside = (q >= q_min) & (q <= q_max)
-    q = np.clip(q, q_min, q_max)
+    q = np.minimum(np.maximum(q, q_min), q_max)  # np.clip's rule
     return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
 
 

@@ -455,7 +455,8 @@ class ArmController:
         err = np.abs(q - ref)
         clipped = np.abs(log.torque[:k]) > self._effort
         n = max(k, 1)
-        error = TrackingError(np.sqrt(np.mean(err**2, axis=0)) if k else np.zeros(self.dofs),
+        # np.add.reduce(·) / k is np.mean's own arithmetic, without its Python wrapper
+        error = TrackingError(np.sqrt(np.add.reduce(err**2, axis=0) / k) if k else np.zeros(self.dofs),
                               err.max(axis=0) if k else np.zeros(self.dofs),
-                              float(np.any(clipped, axis=1).sum() / n), clipped.sum(axis=0) / n)
+                              float(clipped.any(axis=1).sum() / n), clipped.sum(axis=0) / n)
         return Execution(s, ref, error, log)

@@ -181,8 +181,11 @@ class Referee:
 
     def watch(self, data: mujoco.MjData, step: int) -> bool:
         """Look at the current contacts (``step`` = physics steps since the reset). True once the bounce is seen."""
-        c = data.contact
         n = data.ncon
+        if not n:  # no contact: none new, none active
+            self._active = set()
+            return False
+        c = data.contact
         g1s, g2s = c.geom1[:n], c.geom2[:n]
         active: set[int] = set()
         for g1, g2 in zip(g1s.tolist(), g2s.tolist()):

@@ -48,7 +48,7 @@ def _vector(name: str, value, size: int) -> np.ndarray:
     array = np.asarray(value, dtype=float)
     if array.shape != (size,):
         raise ValueError(f"{name} must have shape ({size},), got {array.shape}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise ValueError(f"{name} must be finite, got {array}")
     return array
 
@@ -150,7 +150,7 @@ class Simulator:
         velocity = np.zeros(3) if ball_velocity is None else _vector("ball_velocity", ball_velocity, 3)
         q = self._home if q is None else _vector("q", q, self.dofs)
         qd = np.zeros(self.dofs) if qd is None else _vector("qd", qd, self.dofs)
-        if np.any(q < self._q_min - 1e-9) or np.any(q > self._q_max + 1e-9):
+        if (q < self._q_min - 1e-9).any() or (q > self._q_max + 1e-9).any():
             raise ValueError(f"q must lie within the joint limits [{self._q_min}, {self._q_max}], got {q}")
         m, d = self.model, self.data
         if self._servo:
@@ -251,7 +251,7 @@ class Simulator:
         m.actuator_biasprm[act, 1] = -kp
         m.actuator_biasprm[act, 2] = -kd
         m.actuator_biastype[act] = mujoco.mjtBias.mjBIAS_AFFINE
-        self._servo, self._servo_gains, self._gains_key = True, (np.array(kp, float), np.array(kd, float)), None
+        self._servo, self._gains_key = True, None  # step_pd checks and writes its own gains next
 
     def _torque_mode(self) -> None:
         """Turn the actuators back into plain torque motors (gain 1, no bias)."""

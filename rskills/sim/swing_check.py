@@ -59,12 +59,12 @@ def check_swing(swing: Trajectory, *, robot: RobotSpec = BIOROB, position_tolera
         if a.shape != (t.size, robot.dofs):
             raise SwingRefused(f"swing {name} must have shape ({t.size}, {robot.dofs}) (robot {robot.name}), got "
                                f"{a.shape}")
-    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+    # strictly increasing between finite ends: all finite (a NaN fails a comparison)
+    if not (np.isfinite(t[0]) and np.isfinite(t[-1]) and (t[1:] > t[:-1]).all()):
         raise SwingRefused("swing times must be finite and strictly increasing")
     for name, a in arrays.items():
-        bad = ~np.isfinite(a)
-        if bad.any():
-            k, j = np.argwhere(bad)[0]
+        if not np.isfinite(a).all():
+            k, j = np.argwhere(~np.isfinite(a))[0]
             raise SwingRefused(f"swing {name} is not finite at sample {k} (t = {t[k]:.4f} s), joint j{j + 1}")
     q, qd = arrays["q"], arrays["qd"]
     q_min, q_max, qd_max = robot.lower, robot.upper, robot.velocity_limit

@@ -39,12 +39,11 @@ def saturating_cost(x, x_target, a: float = 0.2):
         raise ValueError(f"x and x_target must have the same last axis (..., 3), got {x.shape} and "
                          f"{x_target.shape}")
     for name, array in (("x", x), ("x_target", x_target)):
-        bad = ~np.isfinite(array)
-        if bad.any():
-            index = tuple(int(i) for i in np.argwhere(bad)[0])
+        if not np.isfinite(array).all():
+            index = tuple(int(i) for i in np.argwhere(~np.isfinite(array))[0])
             raise ValueError(f"{name} is not finite at index {index}: {array[index]}")
     try:
-        squared = np.sum((x - x_target) ** 2, axis=-1)
+        squared = np.add.reduce((x - x_target) ** 2, axis=-1)  # np.sum's own reduction, without its wrapper
     except ValueError as error:
         raise ValueError(f"x {x.shape} and x_target {x_target.shape} do not broadcast") from error
     cost = -np.expm1(-0.5 * squared / a**2)

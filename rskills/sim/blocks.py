@@ -73,6 +73,8 @@ def follow_through(q_end, qd_end, s: np.ndarray, tau: float, robot: RobotSpec = 
     qdd = -qd_end / tau * decay
     q_min, q_max = robot.lower, robot.upper
     inside = (q >= q_min) & (q <= q_max)
+    if inside.all():  # the clipping below changes nothing
+        return q, qd, qdd
     q = np.minimum(np.maximum(q, q_min), q_max)  # np.clip's rule
     return q, np.where(inside, qd, 0.0), np.where(inside, qdd, 0.0)
 

@@ -235,6 +235,7 @@ class ArmController:
         m, ix = sim.model, sim.index
         self._qadr, self._vadr, self._act = ix.qadr, ix.vadr, ix.act
         self._effort = sim.robot.effort
+        self._ctrl_bound_min = float(np.min(sim.ctrl_bound))
         self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
         self._paddle_site = ix.paddle_site
         self._qsl, self._vsl, self._asl = as_slice(self._qadr), as_slice(self._vadr), as_slice(self._act)
@@ -315,7 +316,8 @@ class ArmController:
             empty = np.empty((0, self.dofs))
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
                             np.empty((0, 3)), empty), False
-        if (np.abs(q_ref) > sim.ctrl_bound).any():
+        # |q_ref| <= the smallest bound suffices (one reduction); else joint by joint
+        if not np.abs(q_ref).max() <= self._ctrl_bound_min and (np.abs(q_ref) > sim.ctrl_bound).any():
             raise SwingRefused("a reference position is outside the actuators' control range")
         sim.servo(self.kp, self.kd)  # then write only what changes per block
         lazy = isinstance(tau_ff, Feedforward)
@@ -414,7 +416,9 @@ class ArmController:
         """References holding ``q`` at rest for ``count`` blocks: q (count, dofs), zero velocity, gravity torques."""
         q = np.asarray(q, dtype=float)
         tau = self.inverse_dynamics(q[None], np.zeros((1, self.dofs)), np.zeros((1, self.dofs)))[0]
-        return np.tile(q, (count, 1)), np.zeros((count, self.dofs)), np.tile(tau, (count, 1))
+        q_ref, tau_ff = np.empty((count, self.dofs)), np.empty((count, self.dofs))
+        q_ref[:], tau_ff[:] = q, tau  # rows by broadcasting: cheaper than np.tile
+        return q_ref, np.zeros((count, self.dofs)), tau_ff
 
     def swing_reference(self, swing: Trajectory, start_step: int, ends: np.ndarray, first_start: int | None = None,
                         lazy: bool = False) -> tuple[np.ndarray, np.ndarray, np.ndarray | Feedforward]:

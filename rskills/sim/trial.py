@@ -101,7 +101,7 @@ class TrialRunner:
             raise ValueError(f"time_limit {time_limit} s must be after t_hit {t_hit} s")
         s_end = round(time_limit / h)
         robot = sim.robot
-        sim.reset(position, velocity, q=np.clip(swing.q[0], robot.lower, robot.upper), qd=swing.qd[0])
+        sim.reset(position, velocity, q=np.minimum(np.maximum(swing.q[0], robot.lower), robot.upper), qd=swing.qd[0])
         ref.start(s_hit)
         logs: list[BlockLog | None] = []
         keep = recorder is not None  # only a recorded trial needs the log of its waiting and braking

@@ -173,3 +173,43 @@ def test_a_watcher_sees_contacts_end_between_two_runs(sim):
                 break
         assert referee.bounce is not None and referee.bounce[0].startswith("table"), runs
         assert referee.bounce[1] == pytest.approx(second * sim.timestep), runs
+
+
+def test_the_follow_through_is_clipped_only_where_it_reaches_a_limit():
+    """Inside the limits the braking is the exponential itself (the clipping skipped changes no bit); a joint that
+    brakes past its limit stops there, its velocity and acceleration zero from then on, the others untouched."""
+    from rskills.sim.blocks import follow_through
+    from rskills.sim.robots import BIOROB
+
+    s = np.linspace(0.0, 0.5, 300)
+    q_end, qd_end, tau = np.zeros(6), np.full(6, 0.5), 0.1
+    decay = np.exp(-s / tau)[:, None]
+    free = (q_end + qd_end * tau * (1.0 - decay), qd_end * decay, -qd_end / tau * decay)
+    for got, want in zip(follow_through(q_end, qd_end, s, tau), free):
+        np.testing.assert_array_equal(got, want)
+    q_end = BIOROB.upper - 0.01  # 0.05 rad of braking left: every joint reaches its upper limit
+    q, qd, qdd = follow_through(q_end, qd_end, s, tau)
+    at_limit = q_end + qd_end * tau * (1.0 - decay) > BIOROB.upper
+    assert at_limit.any() and not at_limit.all()
+    np.testing.assert_array_equal(q[at_limit], np.broadcast_to(BIOROB.upper, q.shape)[at_limit])
+    assert not qd[at_limit].any() and not qdd[at_limit].any()
+    np.testing.assert_array_equal(qd[~at_limit], (qd_end * decay)[~at_limit])
+
+
+def test_a_reference_one_ulp_beyond_the_control_range_is_refused(sim):
+    """The control-range check (the smallest bound first, then joint by joint) at its boundaries: a reference
+    exactly at a joint's bound runs, one ulp beyond it is refused, for the joint of the smallest bound and another."""
+    from rskills.sim.swing_check import SwingRefused
+
+    ctl, bound = ArmController(sim), sim.ctrl_bound
+    ends = np.arange(3, 31, 3)
+    for joint in (int(np.argmin(bound)), int(np.argmax(bound))):
+        for sign in (1.0, -1.0):
+            q_ref = np.zeros((len(ends), 6))
+            q_ref[4, joint] = sign * bound[joint]
+            sim.reset(q=HOME)
+            ctl.run(ends, q_ref, np.zeros_like(q_ref), np.zeros_like(q_ref), record=False)
+            q_ref[4, joint] = np.nextafter(sign * bound[joint], sign * np.inf)
+            sim.reset(q=HOME)
+            with pytest.raises(SwingRefused, match="control range"):
+                ctl.run(ends, q_ref, np.zeros_like(q_ref), np.zeros_like(q_ref), record=False)

@@ -147,3 +147,14 @@ def test_a_mujoco_error_in_the_native_loops_raises_with_mujocos_message():
         runner(0, 1)
     with pytest.raises(mujoco.FatalError):  # and afterwards the bindings' own handling as before
         mujoco.mj_step(m, mujoco.MjData(m))
+
+
+def test_array_addresses_are_numpys_for_writable_read_only_and_empty_arrays():
+    """The fast address (``ctypes.c_char.from_buffer``) is the array's own; a read-only or empty array, which it
+    refuses, takes ``array.ctypes.data``."""
+    writable = np.arange(12.0).reshape(4, 3)
+    read_only = writable.copy()
+    read_only.flags.writeable = False
+    for array in (writable, writable[1:], read_only, np.empty((0, 6))):
+        assert native._address(array) == array.ctypes.data
+    assert native._address(None) is None

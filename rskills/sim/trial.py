@@ -52,7 +52,7 @@ class TrialRunner:
     ----------
     sim : Simulator
     controller : ArmController, optional
-        Default gains if not given.
+        Default gains if not given. Its ``native`` choice is the collision checker's too.
     margin : float
         Collision-check margin [m].
     """
@@ -61,7 +61,7 @@ class TrialRunner:
         self.sim = sim
         self.controller = controller if controller is not None else ArmController(sim)
         self.referee = Referee(sim.model, sim.robot)
-        self.checker = CollisionChecker(sim.model, margin, sim.robot)
+        self.checker = CollisionChecker(sim.model, margin, sim.robot, native=self.controller.native)
 
     def __call__(self, throw, swing: Trajectory, t_start: float, recorder=None, record_every: int = 1, *,
                  time_limit: float = TIME_LIMIT, check_collisions: bool = True, collision_interval: float = INTERVAL,

@@ -158,3 +158,12 @@ def test_array_addresses_are_numpys_for_writable_read_only_and_empty_arrays():
     for array in (writable, writable[1:], read_only, np.empty((0, 6))):
         assert native._address(array) == array.ctypes.data
     assert native._address(None) is None
+
+
+def test_a_trial_runner_checks_collisions_the_way_its_controller_steps(sim):
+    """A runner built on a controller that steps through the Python loop also searches collisions through it (one
+    choice per runner, not the library's wherever it is built)."""
+    from rskills.sim.trial import TrialRunner
+
+    for choice in (True, False):
+        assert TrialRunner(sim, ArmController(sim, native=choice)).checker.native is choice

@@ -235,7 +235,6 @@ class ArmController:
         m, ix = sim.model, sim.index
         self._qadr, self._vadr, self._act = ix.qadr, ix.vadr, ix.act
         self._effort = sim.robot.effort
-        self._ctrl_bound_min = float(np.min(sim.ctrl_bound))
         self._ball_q, self._ball_v = ix.ball_qadr, ix.ball_vadr
         self._paddle_site = ix.paddle_site
         self._qsl, self._vsl, self._asl = as_slice(self._qadr), as_slice(self._vadr), as_slice(self._act)
@@ -317,7 +316,7 @@ class ArmController:
             return BlockLog(np.empty(0, dtype=int), empty, empty, np.empty((0, 3)), np.empty((0, 3)),
                             np.empty((0, 3)), empty), False
         # |q_ref| <= the smallest bound suffices (one reduction); else joint by joint
-        if not np.abs(q_ref).max() <= self._ctrl_bound_min and (np.abs(q_ref) > sim.ctrl_bound).any():
+        if not np.abs(q_ref).max() <= sim.ctrl_bound_min and (np.abs(q_ref) > sim.ctrl_bound).any():
             raise SwingRefused("a reference position is outside the actuators' control range")
         sim.servo(self.kp, self.kd)  # then write only what changes per block
         lazy = isinstance(tau_ff, Feedforward)

@@ -113,7 +113,9 @@ class Simulator:
         self._servo_gains = (np.zeros(self.dofs), np.zeros(self.dofs))
         self.ctrl_bound = np.minimum(-self.ctrl_low, self.ctrl_high)
         """The largest ``|q_ref|`` [rad] a servo reference may have, per joint (the actuators' control range)."""
-        self._ctrl_bound_min_squared = float(np.min(self.ctrl_bound)) ** 2
+        self.ctrl_bound_min = float(np.min(self.ctrl_bound))
+        """The smallest of :attr:`ctrl_bound` [rad]: a reference no larger in magnitude is within every joint's."""
+        self._ctrl_bound_min_squared = self.ctrl_bound_min ** 2
 
     @classmethod
     def from_physics(cls, physics, robot: RobotSpec | None = None) -> Simulator:

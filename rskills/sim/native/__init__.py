@@ -155,10 +155,9 @@ class BlockRunner:
             raise ValueError(f"states must be (K + 1, its state size) and paddle (K, 3) for K = {k} blocks")
         if qs is not None:
             dofs = qs.shape[-1]
-            if qds is None or qs.shape != qds.shape or qs.shape != (k + 1, dofs) \
-                    or not (0 <= qadr <= model.nq - dofs and 0 <= vadr <= model.nv - dofs):
-                raise ValueError(f"qs and qds must be (K + 1 = {k + 1}, dofs) with the joints inside the model's "
-                                 f"qpos and qvel")
+            if qds is None or qs.shape != qds.shape or qs.shape != (k + 1, dofs):
+                raise ValueError(f"qs and qds must be (K + 1 = {k + 1}, dofs)")
+            _joints_inside(model, qadr, vadr, dofs)
         self._steps = np.ascontiguousarray(steps, dtype=np.intc)
         self._keep = (bias, ref, states, paddle, qs, qds)  # alive while the library writes into them
         self._run = run = BlockRun(model._address, data._address, _address(self._steps), _address(bias),
